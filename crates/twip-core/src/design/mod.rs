@@ -1,0 +1,1 @@
+//! Linear control design helpers (controllability, discretization, Riccati, pole placement). Under construction.

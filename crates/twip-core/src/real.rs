@@ -1,0 +1,63 @@
+//! The floating-point abstraction the core is generic over.
+
+use num_traits::{Float, FloatConst};
+
+/// A floating-point scalar the core computes in: `f32` on a microcontroller, `f64` in simulation.
+///
+/// All transcendental functions come from [`num_traits::Float`], which uses `libm` in `no_std`.
+pub trait Real: Float + FloatConst + Default + core::fmt::Debug + Send + Sync + 'static {
+    /// Converts an `f64` constant into this type (rounding to nearest for `f32`).
+    fn of(v: f64) -> Self;
+    /// Converts this value to `f64` (exact for both implementations).
+    fn to_f64(self) -> f64;
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn of(v: f64) -> Self {
+        v as f32
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn of(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+/// `v` clamped to `[lo, hi]`; a NaN `v` maps to `lo` so downstream code stays finite.
+#[inline]
+#[must_use]
+pub fn clamp<T: Real>(v: T, lo: T, hi: T) -> T {
+    if v.is_nan() {
+        lo
+    } else if v < lo {
+        lo
+    } else if v > hi {
+        hi
+    } else {
+        v
+    }
+}
+
+/// Sign of `v` as `-1`, `0` or `+1` (unlike [`Float::signum`], zero maps to zero).
+#[inline]
+#[must_use]
+pub fn sign<T: Real>(v: T) -> T {
+    if v > T::zero() {
+        T::one()
+    } else if v < T::zero() {
+        -T::one()
+    } else {
+        T::zero()
+    }
+}
