@@ -1,0 +1,35 @@
+//! Finds the line of a dotted key in TOML text (for errors found after deserialization).
+
+use toml::de::{DeTable, DeValue};
+
+/// 1-based line of the value at `key` (e.g. `plant.body_mass`), or of its nearest existing parent.
+pub fn line_of(text: &str, key: &str) -> Option<usize> {
+    let root = DeTable::parse(text).ok()?;
+    let mut table = root.get_ref();
+    let mut found = None;
+    for part in key.split('.') {
+        let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part)?;
+        found = Some(v.span().start);
+        match v.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ => break,
+        }
+    }
+    let pos = found?;
+    Some(
+        text[..pos.min(text.len())]
+            .bytes()
+            .filter(|&b| b == b'\n')
+            .count()
+            + 1,
+    )
+}
+
+/// 1-based line of a byte offset.
+pub fn line_at(text: &str, pos: usize) -> usize {
+    text.as_bytes()[..pos.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}

@@ -1,0 +1,109 @@
+//! Scenario files: TOML in, a validated [`Scenario`] out.
+//!
+//! Loading happens in three steps, each with errors that name the file, line and key:
+//! 1. the file text is deserialized into [`spec::ScenarioSpec`] (`deny_unknown_fields`: an unknown
+//!    key or a wrong type is reported with its line);
+//! 2. `--set section.key=value` overrides are applied to the parsed table and deserialized again;
+//! 3. every value is range-checked and defaults (the paper's robot and task) fill the gaps.
+
+mod error;
+mod locate;
+pub mod overrides;
+pub mod spec;
+mod validate;
+
+pub use error::ScenarioError;
+
+use crate::controllers::ControllerConfig;
+use crate::plant::{Actuation, Plant};
+use crate::simulate::SimConfig;
+use std::path::{Path, PathBuf};
+use twip_core::{Model, Params, Reference, State};
+
+/// The built-in default scenario: the paper's Fig. 4 task.
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/default.toml");
+
+/// A validated scenario, ready to run.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Human-readable name.
+    pub name: String,
+    /// Where it was read from (a path, or `<built-in default>`).
+    pub origin: String,
+    /// The scenario file's text as read (before overrides).
+    pub text: String,
+    /// The `--set` overrides applied, as given.
+    pub overrides: Vec<String>,
+    /// True parameters of the simulated robot.
+    pub params: Params<f64>,
+    /// How the controller's command enters the plant.
+    pub actuation: Actuation,
+    /// Initial state.
+    pub initial: State<f64>,
+    /// Timing.
+    pub sim: SimConfig,
+    /// Position reference.
+    pub reference: Reference<f64>,
+    /// The controller.
+    pub controller: ControllerConfig,
+}
+
+impl Scenario {
+    /// Reads and validates the scenario at `path`, applying `--set` overrides (`section.key=value`).
+    pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self, ScenarioError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            message: format!("cannot read the scenario file: {e}"),
+            io: Some(e),
+            ..ScenarioError::at_key(&origin, "", "")
+        })?;
+        Self::load(&text, &origin, path.parent(), overrides)
+    }
+
+    /// Validates a scenario given as TOML text; `origin` names it in errors. Relative paths inside
+    /// it (torque files) resolve against the current directory.
+    pub fn from_toml_str(
+        text: &str,
+        origin: &str,
+        overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
+        Self::load(text, origin, None, overrides)
+    }
+
+    /// The built-in default scenario (the paper's Fig. 4), with overrides.
+    pub fn default_with(overrides: &[String]) -> Result<Self, ScenarioError> {
+        Self::load(
+            DEFAULT_SCENARIO,
+            "<built-in default scenario>",
+            None,
+            overrides,
+        )
+    }
+
+    fn load(
+        text: &str,
+        origin: &str,
+        dir: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
+        let spec = overrides::parse_with_overrides(text, origin, overrides)?;
+        let ctx = validate::Context {
+            origin,
+            text,
+            overrides,
+            dir: dir.map(PathBuf::from),
+        };
+        validate::validate(&ctx, spec)
+    }
+
+    /// The plant to simulate.
+    #[must_use]
+    pub fn plant(&self) -> Plant {
+        // Params were validated at load time.
+        let model = Model::try_new(self.params).unwrap_or_else(|_| unreachable!("validated"));
+        Plant {
+            model,
+            actuation: self.actuation,
+        }
+    }
+}

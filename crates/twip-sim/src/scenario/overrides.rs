@@ -1,0 +1,92 @@
+//! `--set section.key=value` overrides, applied to the parsed TOML before validation.
+
+use super::error::ScenarioError;
+use super::locate::line_at;
+use super::spec::ScenarioSpec;
+use serde::Deserialize;
+
+/// Splits `section.key=value` into the key path and a TOML value. The value is read as TOML
+/// (`0.5`, `"rk4"`, `[20, 20]`, `{ kind = "sine", amplitude = 1, omega = 2 }`); anything that is
+/// not valid TOML is taken as a plain string, so `--set controller.kind=fuzzy` needs no quotes.
+pub fn parse_override(arg: &str) -> Result<(Vec<String>, toml::Value), String> {
+    let (key, value) = arg.split_once('=').ok_or("expected `section.key=value`")?;
+    let key = key.trim();
+    if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
+        return Err("the key must be a dotted path such as `plant.body_mass`".into());
+    }
+    let value = value.trim();
+    let parsed = format!("v = {value}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    Ok((
+        key.split('.').map(|s| s.trim().to_string()).collect(),
+        parsed,
+    ))
+}
+
+fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
+    let Some((last, parents)) = path.split_last() else {
+        return Err("empty key".into());
+    };
+    let mut t = table;
+    for p in parents {
+        let entry = t
+            .entry(p.clone())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = match entry {
+            toml::Value::Table(tt) => tt,
+            _ => return Err(format!("`{p}` is not a table, so it has no keys to set")),
+        };
+    }
+    t.insert(last.clone(), value);
+    Ok(())
+}
+
+/// Deserializes the file text (errors carry the file's line), then, if there are overrides,
+/// applies them and deserializes again (errors name the `--set` argument).
+pub fn parse_with_overrides(
+    text: &str,
+    origin: &str,
+    overrides: &[String],
+) -> Result<ScenarioSpec, ScenarioError> {
+    let spec: ScenarioSpec = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+    if overrides.is_empty() {
+        return Ok(spec);
+    }
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+    for arg in overrides {
+        let bad = |message: String| ScenarioError {
+            from_override: Some(arg.clone()),
+            ..ScenarioError::at_key(origin, "", message)
+        };
+        let (path, value) = parse_override(arg).map_err(bad)?;
+        set_path(&mut table, &path, value).map_err(bad)?;
+        ScenarioSpec::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+            let mut err = bad(e.message().to_string());
+            err.key = Some(path.join("."));
+            err
+        })?;
+    }
+    ScenarioSpec::deserialize(toml::Value::Table(table))
+        .map_err(|e| ScenarioError::at_key(origin, "", e.message().to_string()))
+}
+
+/// Turns a TOML error into a scenario error with the line of its span.
+pub fn toml_error(origin: &str, text: &str, e: &toml::de::Error) -> ScenarioError {
+    let line = e.span().map(|s| line_at(text, s.start));
+    let snippet = e
+        .span()
+        .and_then(|s| text.get(s))
+        .map(|s| s.lines().next().unwrap_or("").trim().to_string())
+        .filter(|s| !s.is_empty() && s.len() < 80);
+    let message = match snippet {
+        Some(s) => format!("{} (at `{s}`)", e.message().trim()),
+        None => e.message().trim().to_string(),
+    };
+    ScenarioError {
+        line,
+        ..ScenarioError::at_key(origin, "", message)
+    }
+}

@@ -1,0 +1,311 @@
+//! Range checks and defaults: [`ScenarioSpec`] into a [`Scenario`].
+
+use super::Scenario;
+use super::error::ScenarioError;
+use super::locate::line_of;
+use super::spec::{OpenLoopSpec, ParamsSpec, ScenarioSpec, TorqueSpec};
+use crate::controllers::ControllerConfig;
+use crate::plant::Actuation;
+use crate::signal::{TorqueSignal, parse_torque_csv};
+use crate::simulate::SimConfig;
+use serde::Deserialize;
+use std::path::PathBuf;
+use twip_core::{Integrator, Params, Reference, ReferenceKind, State};
+
+/// Largest number of integrator steps a scenario may ask for (guards against accidental hangs).
+pub const MAX_STEPS: f64 = 1e8;
+/// Largest number of control samples (rows of `trajectory.csv`) a scenario may ask for.
+pub const MAX_SAMPLES: f64 = 1e7;
+
+/// The controller kinds a scenario may name.
+pub const CONTROLLER_KINDS: &[&str] = &["open_loop"];
+/// The controller used when `[controller]` is absent or has no `kind`.
+pub const DEFAULT_CONTROLLER: &str = "open_loop";
+
+pub(super) struct Context<'a> {
+    pub origin: &'a str,
+    pub text: &'a str,
+    pub overrides: &'a [String],
+    pub dir: Option<PathBuf>,
+}
+
+impl Context<'_> {
+    /// An error about `key`, located in the file or attributed to the `--set` that supplied it.
+    pub fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        let mut e = ScenarioError::at_key(self.origin, key, message);
+        let from_set = self.overrides.iter().rev().find(|o| {
+            let k = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
+            k == key || key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{key}."))
+        });
+        match from_set {
+            Some(o) => e.from_override = Some(o.clone()),
+            None => e.line = line_of(self.text, key),
+        }
+        e
+    }
+
+    fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+        let v = v.unwrap_or(default);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be a finite number (got {v})")))
+        }
+    }
+
+    fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+        let v = self.finite(key, v, default)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("must be a finite number greater than 0 (got {v})"),
+            ))
+        }
+    }
+
+    fn choice<'s>(
+        &self,
+        key: &str,
+        v: Option<&'s str>,
+        default: &'s str,
+        allowed: &[&str],
+    ) -> Result<&'s str, ScenarioError> {
+        let v = v.unwrap_or(default);
+        if allowed.contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("unknown value `{v}`; allowed: {}", quoted(allowed)),
+            ))
+        }
+    }
+}
+
+fn quoted(items: &[&str]) -> String {
+    items
+        .iter()
+        .map(|s| format!("\"{s}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Validates physical parameters under `section` (`plant` or `controller.nominal`).
+pub(super) fn params(
+    ctx: &Context<'_>,
+    section: &str,
+    p: &ParamsSpec,
+) -> Result<Params<f64>, ScenarioError> {
+    let d = Params::<f64>::paper();
+    let k = |f: &str| format!("{section}.{f}");
+    Ok(Params {
+        wheel_mass: ctx.positive(&k("wheel_mass"), p.wheel_mass, d.wheel_mass)?,
+        wheel_inertia: ctx.positive(&k("wheel_inertia"), p.wheel_inertia, d.wheel_inertia)?,
+        body_mass: ctx.positive(&k("body_mass"), p.body_mass, d.body_mass)?,
+        body_inertia: ctx.positive(&k("body_inertia"), p.body_inertia, d.body_inertia)?,
+        com_distance: ctx.positive(&k("com_distance"), p.com_distance, d.com_distance)?,
+        wheel_radius: ctx.positive(&k("wheel_radius"), p.wheel_radius, d.wheel_radius)?,
+        gravity: ctx.positive(&k("gravity"), p.gravity, d.gravity)?,
+    })
+}
+
+pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario, ScenarioError> {
+    let params = params(ctx, "plant", &spec.plant)?;
+    let actuation = match ctx.choice(
+        "plant.actuation",
+        spec.plant.actuation.as_deref(),
+        "underactuated",
+        &["underactuated", "fully_actuated"],
+    )? {
+        "fully_actuated" => Actuation::FullyActuated,
+        _ => Actuation::Underactuated,
+    };
+
+    let s = &spec.simulation;
+    let duration = ctx.positive("simulation.duration", s.duration, 20.0)?;
+    let dt = ctx.positive("simulation.dt", s.dt, 1e-3)?;
+    let control_period =
+        ctx.positive("simulation.control_period", s.control_period, dt.max(1e-3))?;
+    let ratio = control_period / dt;
+    if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+        return Err(ctx.err(
+            "simulation.control_period",
+            format!("must be a whole multiple of simulation.dt (got control_period = {control_period}, dt = {dt})"),
+        ));
+    }
+    if duration / dt > MAX_STEPS {
+        return Err(ctx.err("simulation.duration", format!("asks for {:.3e} integrator steps; at most {MAX_STEPS:e} are allowed (raise dt or shorten the run)", duration / dt)));
+    }
+    if duration / control_period > MAX_SAMPLES {
+        return Err(ctx.err(
+            "simulation.duration",
+            format!(
+                "asks for {:.3e} control samples; at most {MAX_SAMPLES:e} are allowed",
+                duration / control_period
+            ),
+        ));
+    }
+    let integrator = match ctx.choice(
+        "simulation.integrator",
+        s.integrator.as_deref(),
+        "rk4",
+        &["rk4", "euler", "dopri5"],
+    )? {
+        "euler" => Integrator::Euler,
+        "dopri5" => Integrator::Dopri5,
+        _ => Integrator::Rk4,
+    };
+    let fall_angle = ctx.positive(
+        "simulation.fall_angle",
+        s.fall_angle,
+        core::f64::consts::FRAC_PI_2,
+    )?;
+    if fall_angle > core::f64::consts::PI {
+        return Err(ctx.err(
+            "simulation.fall_angle",
+            format!("must be in (0, pi] rad (got {fall_angle})"),
+        ));
+    }
+    let sim = SimConfig {
+        duration,
+        dt,
+        control_period,
+        integrator,
+        fall_angle,
+    };
+
+    let i = &spec.initial;
+    let initial = State::new(
+        ctx.finite("initial.x", i.x, 0.0)?,
+        ctx.finite("initial.theta", i.theta, 0.0)?,
+        ctx.finite("initial.x_dot", i.x_dot, 0.0)?,
+        ctx.finite("initial.theta_dot", i.theta_dot, 0.0)?,
+    );
+    if initial.theta.abs() >= fall_angle {
+        return Err(ctx.err(
+            "initial.theta",
+            format!(
+                "|theta| = {} must be below simulation.fall_angle = {fall_angle}",
+                initial.theta.abs()
+            ),
+        ));
+    }
+
+    let r = &spec.reference;
+    let kind = match ctx.choice(
+        "reference.kind",
+        r.kind.as_deref(),
+        "min_jerk",
+        &["min_jerk", "step", "hold"],
+    )? {
+        "step" => ReferenceKind::Step,
+        "hold" => ReferenceKind::Hold,
+        _ => ReferenceKind::MinJerk,
+    };
+    let reference = Reference {
+        kind,
+        start: initial.x,
+        target: if kind == ReferenceKind::Hold {
+            initial.x
+        } else {
+            ctx.finite("reference.target", r.target, 10.0)?
+        },
+        duration: ctx.positive("reference.duration", r.duration, 8.0)?,
+    };
+
+    let controller = controller(ctx, spec.controller.unwrap_or_default())?;
+    let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
+    Ok(Scenario {
+        name,
+        origin: ctx.origin.to_string(),
+        text: ctx.text.to_string(),
+        overrides: ctx.overrides.to_vec(),
+        params,
+        actuation,
+        initial,
+        sim,
+        reference,
+        controller,
+    })
+}
+
+/// Deserializes the rest of a controller table into the spec of its kind.
+fn kind_spec<T: for<'de> Deserialize<'de>>(
+    ctx: &Context<'_>,
+    kind: &str,
+    table: toml::Table,
+) -> Result<T, ScenarioError> {
+    T::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let msg = e.message().trim().to_string();
+        // Point at the offending key when serde names it (`unknown field `foo``).
+        let key = msg
+            .split('`')
+            .nth(1)
+            .filter(|_| msg.starts_with("unknown field"))
+            .map_or("controller".to_string(), |f| format!("controller.{f}"));
+        ctx.err(&key, format!("{msg} (controller kind \"{kind}\")"))
+    })
+}
+
+fn controller(
+    ctx: &Context<'_>,
+    mut table: toml::Table,
+) -> Result<ControllerConfig, ScenarioError> {
+    let kind = match table.remove("kind") {
+        None => DEFAULT_CONTROLLER.to_string(),
+        Some(toml::Value::String(s)) => s,
+        Some(other) => {
+            return Err(ctx.err(
+                "controller.kind",
+                format!(
+                    "must be a string (got {other}); allowed: {}",
+                    quoted(CONTROLLER_KINDS)
+                ),
+            ));
+        }
+    };
+    match ctx.choice(
+        "controller.kind",
+        Some(&kind),
+        DEFAULT_CONTROLLER,
+        CONTROLLER_KINDS,
+    )? {
+        "open_loop" => {
+            let spec: OpenLoopSpec = kind_spec(ctx, "open_loop", table)?;
+            Ok(ControllerConfig::OpenLoop(torque(ctx, spec.torque)?))
+        }
+        other => Err(ctx.err("controller.kind", format!("`{other}` is not implemented"))),
+    }
+}
+
+fn torque(ctx: &Context<'_>, spec: Option<TorqueSpec>) -> Result<TorqueSignal, ScenarioError> {
+    let key = |f: &str| format!("controller.torque.{f}");
+    Ok(match spec {
+        None => TorqueSignal::Constant { value: 0.0 },
+        Some(TorqueSpec::Constant { value }) => TorqueSignal::Constant {
+            value: ctx.finite(&key("value"), Some(value), 0.0)?,
+        },
+        Some(TorqueSpec::Sine {
+            amplitude,
+            omega,
+            phase,
+        }) => TorqueSignal::Sine {
+            amplitude: ctx.finite(&key("amplitude"), Some(amplitude), 0.0)?,
+            omega: ctx.finite(&key("omega"), Some(omega), 0.0)?,
+            phase: ctx.finite(&key("phase"), Some(phase), 0.0)?,
+        },
+        Some(TorqueSpec::File { path }) => {
+            let p = match &ctx.dir {
+                Some(d) => d.join(&path),
+                None => PathBuf::from(&path),
+            };
+            let text = std::fs::read_to_string(&p).map_err(|e| {
+                ctx.err(&key("path"), format!("cannot read `{}`: {e}", p.display()))
+            })?;
+            parse_torque_csv(&text)
+                .map_err(|e| ctx.err(&key("path"), format!("`{}`: {e}", p.display())))?
+        }
+    })
+}
