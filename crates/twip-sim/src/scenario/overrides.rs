@@ -73,7 +73,8 @@ pub fn parse_with_overrides(
         .map_err(|e| ScenarioError::at_key(origin, "", e.message().to_string()))
 }
 
-/// Turns a TOML error into a scenario error with the line of its span.
+/// Turns a TOML error into a scenario error with the line of its span and, where the line is a
+/// `key = value` line, the dotted key (its section from the nearest `[header]` above).
 pub fn toml_error(origin: &str, text: &str, e: &toml::de::Error) -> ScenarioError {
     let line = e.span().map(|s| line_at(text, s.start));
     let snippet = e
@@ -85,8 +86,27 @@ pub fn toml_error(origin: &str, text: &str, e: &toml::de::Error) -> ScenarioErro
         Some(s) => format!("{} (at `{s}`)", e.message().trim()),
         None => e.message().trim().to_string(),
     };
-    ScenarioError {
-        line,
-        ..ScenarioError::at_key(origin, "", message)
+    let key = line.and_then(|l| key_on_line(text, l)).unwrap_or_default();
+    ScenarioError { line, ..ScenarioError::at_key(origin, &key, message) }
+}
+
+/// The dotted key assigned on 1-based line `line` (`section.key`), if that line is `key = ...`.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let this = lines.get(line.checked_sub(1)?)?.trim();
+    let (k, _) = this.split_once('=')?;
+    let k = k.trim().trim_matches('"');
+    if k.is_empty() || k.starts_with('[') || k.contains(' ') {
+        return None;
     }
+    let section = lines[..line - 1]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .find(|l| l.starts_with('[') && l.ends_with(']'))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match section {
+        Some(s) if !s.is_empty() => format!("{s}.{k}"),
+        _ => k.to_string(),
+    })
 }
