@@ -25,6 +25,7 @@ Floats are written with Python's repr (shortest round-trip), so Rust parses the 
 import json
 import pathlib
 import platform
+import re
 import sys
 
 import numpy as np
@@ -185,7 +186,10 @@ def main():
         "eig": eig_cases,
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=1) + "\n")
+    text = json.dumps(out, indent=1)
+    # Keep each vector (and each matrix row) on one line.
+    text = re.sub(r"\[\s+([-0-9.eE+,\s]+?)\s+\]", lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
+    OUT.write_text(text + "\n")
     for c in care + dare:
         print(f"{c['name']:45s} scipy residual {c['scipy_residual_fro']:.3e}  K {np.array(c['k'])}", file=sys.stderr)
     print(f"wrote {OUT}", file=sys.stderr)

@@ -25,6 +25,9 @@ pub enum Command {
     ///
     /// Example: twip simulate scenarios/fig4.toml --out out/fig4 --set plant.body_mass=0.78
     Simulate(SimulateArgs),
+    /// The Table 1 fuzzy system in normalized units: evaluate it or tabulate its surface.
+    #[command(subcommand)]
+    Fuzzy(FuzzyCommand),
     /// Linearize the plant at the upright: prints A, B and the eigenvalues.
     ///
     /// Example: twip linearize scenarios/fig4.toml --json
@@ -64,6 +67,57 @@ pub struct LinearizeArgs {
     /// Scenario overrides.
     #[command(flatten)]
     pub scenario_args: ScenarioArgs,
+}
+
+/// `twip fuzzy ...`.
+#[derive(Debug, Subcommand)]
+pub enum FuzzyCommand {
+    /// Read CSV `e_n,de_n` (file or standard input; a header line is optional), write CSV
+    /// `e_n,de_n,u_n` to standard output. Inputs are clamped to [-1, 1].
+    ///
+    /// Example: printf '0.25,0\n0.75,0.3\n' | twip fuzzy eval
+    Eval(FuzzyEvalArgs),
+    /// Tabulate the control surface on an N x N grid over [-1, 1]^2 as CSV `e_n,de_n,u_n`.
+    ///
+    /// Example: twip fuzzy surface --grid 41 --out surface.csv
+    Surface(FuzzySurfaceArgs),
+}
+
+/// Defuzzification method.
+#[derive(Debug, Clone, Copy, clap::ValueEnum, Default)]
+pub enum Defuzz {
+    /// Exact centroid of the aggregate (the paper's choice).
+    #[default]
+    Centroid,
+    /// Exact bisector of area.
+    Bisector,
+    /// Mean of maximum.
+    Mom,
+}
+
+/// `twip fuzzy eval`.
+#[derive(Debug, Args)]
+pub struct FuzzyEvalArgs {
+    /// Input CSV file (default: standard input).
+    #[arg(long)]
+    pub input: Option<PathBuf>,
+    /// Defuzzification method.
+    #[arg(long, value_enum, default_value_t)]
+    pub defuzz: Defuzz,
+}
+
+/// `twip fuzzy surface`.
+#[derive(Debug, Args)]
+pub struct FuzzySurfaceArgs {
+    /// Grid points per axis (2..=2001).
+    #[arg(long, default_value_t = 41)]
+    pub grid: usize,
+    /// Output CSV file (default: standard output).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Defuzzification method.
+    #[arg(long, value_enum, default_value_t)]
+    pub defuzz: Defuzz,
 }
 
 /// Parses the process arguments (exits with code 2 and a usage message on bad flags).

@@ -23,18 +23,12 @@ fn main() -> ExitCode {
     match commands::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let bad = e
-                .chain()
-                .any(|c| c.is::<BadInput>() || c.is::<twip_sim::ScenarioError>());
+            let bad = e.chain().any(|c| c.is::<BadInput>() || c.is::<twip_sim::ScenarioError>());
             eprintln!("error: {e}");
             for cause in e.chain().skip(1) {
                 eprintln!("  caused by: {cause}");
             }
-            if bad {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
+            if bad { ExitCode::from(2) } else { ExitCode::from(1) }
         }
     }
 }

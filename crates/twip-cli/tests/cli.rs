@@ -21,7 +21,16 @@ fn every_shipped_scenario_runs() {
         assert!(!csv.contains("NaN") && !csv.contains("inf"), "{}", sc.display());
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("res/summary.json")).unwrap()).unwrap();
-        for key in ["fell", "fall_time", "final_state", "max_abs_theta", "peak_abs_tau", "rms_tau", "duration", "steps"] {
+        for key in [
+            "fell",
+            "fall_time",
+            "final_state",
+            "max_abs_theta",
+            "peak_abs_tau",
+            "rms_tau",
+            "duration",
+            "steps",
+        ] {
             assert!(summary.get(key).is_some(), "{}: summary lacks {key}", sc.display());
         }
         // One row per control period plus the initial state (or fewer, ending at a fall).
@@ -61,7 +70,10 @@ fn wrong_type_is_exit_2() {
 
 #[test]
 fn negative_mass_is_exit_2() {
-    bad_scenario("[plant]\nwheel_mass = 0.07\nbody_mass = -1\n", &["bad.toml:3", "plant.body_mass", "greater than 0"]);
+    bad_scenario(
+        "[plant]\nwheel_mass = 0.07\nbody_mass = -1\n",
+        &["bad.toml:3", "plant.body_mass", "greater than 0"],
+    );
 }
 
 #[test]
@@ -104,7 +116,8 @@ fn linearize_json_has_the_unstable_pole() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["A"].as_array().unwrap().len(), 4);
     assert_eq!(v["B"].as_array().unwrap().len(), 4);
-    let max_re = v["eigenvalues"].as_array().unwrap().iter().map(|e| e[0].as_f64().unwrap()).fold(f64::MIN, f64::max);
+    let max_re =
+        v["eigenvalues"].as_array().unwrap().iter().map(|e| e[0].as_f64().unwrap()).fold(f64::MIN, f64::max);
     // CONVENTIONS.md: the open-loop upright has an unstable pole near +7.5 rad/s.
     assert!((max_re - 7.53).abs() < 0.01, "{max_re}");
 }
@@ -114,8 +127,8 @@ fn no_arguments_runs_the_default_into_out() {
     let dir = scratch("default");
     let o = twip(&dir, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(dir.join("out/default/summary.json").exists());
-    assert!(dir.join("out/default/trajectory.csv").exists());
+    assert!(dir.join("out/fig4/summary.json").exists());
+    assert!(dir.join("out/fig4/trajectory.csv").exists());
     // No temporary files are left next to the results.
     assert!(files_below(&dir).iter().all(|p| !p.to_string_lossy().ends_with(".tmp")));
 }

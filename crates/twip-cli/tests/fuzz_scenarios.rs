@@ -59,26 +59,28 @@ fn value() -> impl Strategy<Value = String> {
 }
 
 fn scenario() -> impl Strategy<Value = String> {
-    (prop::collection::vec((0..KEYS.len(), value()), 0..8), prop::option::of(0.0f64..1.0)).prop_map(|(entries, cut)| {
-        let mut sections: Vec<(&str, Vec<String>)> = Vec::new();
-        for (k, v) in entries {
-            let (sec, key) = KEYS[k];
-            match sections.iter_mut().find(|(s, _)| *s == sec) {
-                Some((_, lines)) => lines.push(format!("{key} = {v}")),
-                None => sections.push((sec, vec![format!("{key} = {v}")])),
+    (prop::collection::vec((0..KEYS.len(), value()), 0..8), prop::option::of(0.0f64..1.0)).prop_map(
+        |(entries, cut)| {
+            let mut sections: Vec<(&str, Vec<String>)> = Vec::new();
+            for (k, v) in entries {
+                let (sec, key) = KEYS[k];
+                match sections.iter_mut().find(|(s, _)| *s == sec) {
+                    Some((_, lines)) => lines.push(format!("{key} = {v}")),
+                    None => sections.push((sec, vec![format!("{key} = {v}")])),
+                }
             }
-        }
-        let mut text = String::from("[simulation]\nduration = 0.3\n");
-        for (sec, lines) in sections {
-            // Later tables with the same name as an earlier one are a TOML error: also worth throwing.
-            text.push_str(&format!("[{sec}]\n{}\n", lines.join("\n")));
-        }
-        if let Some(c) = cut {
-            let n = (text.len() as f64 * c) as usize;
-            text.truncate(n);
-        }
-        text
-    })
+            let mut text = String::from("[simulation]\nduration = 0.3\n");
+            for (sec, lines) in sections {
+                // Later tables with the same name as an earlier one are a TOML error: also worth throwing.
+                text.push_str(&format!("[{sec}]\n{}\n", lines.join("\n")));
+            }
+            if let Some(c) = cut {
+                let n = (text.len() as f64 * c) as usize;
+                text.truncate(n);
+            }
+            text
+        },
+    )
 }
 
 proptest! {

@@ -65,12 +65,7 @@ pub struct Dopri5Config<T> {
 
 impl<T: Real> Default for Dopri5Config<T> {
     fn default() -> Self {
-        Self {
-            rtol: T::of(1e-9),
-            atol: T::of(1e-12),
-            h_min: T::of(1e-12),
-            max_substeps: 100_000,
-        }
+        Self { rtol: T::of(1e-9), atol: T::of(1e-12), h_min: T::of(1e-12), max_substeps: 100_000 }
     }
 }
 
@@ -152,14 +147,9 @@ fn dopri5_trial<T: Real, S: System<T>>(
     let c = T::of;
     let k2 = sys.derivative(t + c(C2) * h, &(*s + *k1 * (c(A21) * h)));
     let k3 = sys.derivative(t + c(C3) * h, &(*s + (*k1 * c(A31) + k2 * c(A32)) * h));
-    let k4 = sys.derivative(
-        t + c(C4) * h,
-        &(*s + (*k1 * c(A41) + k2 * c(A42) + k3 * c(A43)) * h),
-    );
-    let k5 = sys.derivative(
-        t + c(C5) * h,
-        &(*s + (*k1 * c(A51) + k2 * c(A52) + k3 * c(A53) + k4 * c(A54)) * h),
-    );
+    let k4 = sys.derivative(t + c(C4) * h, &(*s + (*k1 * c(A41) + k2 * c(A42) + k3 * c(A43)) * h));
+    let k5 =
+        sys.derivative(t + c(C5) * h, &(*s + (*k1 * c(A51) + k2 * c(A52) + k3 * c(A53) + k4 * c(A54)) * h));
     let k6 = sys.derivative(
         t + h,
         &(*s + (*k1 * c(A61) + k2 * c(A62) + k3 * c(A63) + k4 * c(A64) + k5 * c(A65)) * h),
@@ -212,11 +202,8 @@ pub fn dopri5_advance<T: Real, S: System<T>>(
             }
             continue;
         }
-        let factor = if en == T::zero() {
-            c(5.0)
-        } else {
-            (c(0.9) * en.powf(c(-0.2))).max(c(0.2)).min(c(5.0))
-        };
+        let factor =
+            if en == T::zero() { c(5.0) } else { (c(0.9) * en.powf(c(-0.2))).max(c(0.2)).min(c(5.0)) };
         if en <= T::one() {
             t = if last { t_end } else { t + h_try };
             s = y5;
@@ -234,12 +221,7 @@ pub fn dopri5_advance<T: Real, S: System<T>>(
             }
         }
     }
-    Ok(Dopri5Outcome {
-        state: s,
-        next_h,
-        accepted,
-        rejected,
-    })
+    Ok(Dopri5Outcome { state: s, next_h, accepted, rejected })
 }
 
 #[cfg(test)]
@@ -272,10 +254,7 @@ mod tests {
         let (e1, e2, e3) = (e(1.0 / 64.0), e(1.0 / 128.0), e(1.0 / 256.0));
         let slope1 = (e1 / e2).log2();
         let slope2 = (e2 / e3).log2();
-        assert!(
-            (slope1 - 4.0).abs() < 0.3 && (slope2 - 4.0).abs() < 0.3,
-            "{slope1} {slope2}"
-        );
+        assert!((slope1 - 4.0).abs() < 0.3 && (slope2 - 4.0).abs() < 0.3, "{slope1} {slope2}");
     }
 
     #[test]
@@ -284,11 +263,7 @@ mod tests {
         let s0 = State::new(0.0, 0.05, 0.0, 0.0);
         let out = dopri5_advance(&sys, 0.0, &s0, 0.5, 1e-3, &Dopri5Config::default()).unwrap();
         let reference = run_rk4(1e-4, 0.5);
-        assert!(
-            (out.state - reference).max_abs() < 1e-8,
-            "{:?}",
-            out.state - reference
-        );
+        assert!((out.state - reference).max_abs() < 1e-8, "{:?}", out.state - reference);
         assert!(out.accepted > 1);
     }
 

@@ -29,12 +29,7 @@ pub fn linearize<T: Real>(model: &Model<T>) -> Linearization<T> {
     let det = p1 * p3 - p2 * p2;
     let (z, o) = (T::zero(), T::one());
     Linearization {
-        a: [
-            [z, z, o, z],
-            [z, z, z, o],
-            [z, -p2 * p4 / det, z, z],
-            [z, p1 * p4 / det, z, z],
-        ],
+        a: [[z, z, o, z], [z, z, z, o], [z, -p2 * p4 / det, z, z], [z, p1 * p4 / det, z, z]],
         b: [z, z, (p3 / r + p2) / det, -(p1 + p2 / r) / det],
     }
 }

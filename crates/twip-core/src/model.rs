@@ -23,10 +23,7 @@ impl<T: Real> Model<T> {
     /// Validates `params` (all finite and > 0) and builds the model.
     pub fn try_new(params: Params<T>) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self {
-            params,
-            pi: params.pi(),
-        })
+        Ok(Self { params, pi: params.pi() })
     }
 
     /// The physical parameters.
@@ -78,10 +75,7 @@ impl<T: Real> Model<T> {
         let rhs1 = f[1] + p4 * sn;
         // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters.
         let det = p1 * p3 - m12 * m12;
-        [
-            (p3 * rhs0 - m12 * rhs1) / det,
-            (p1 * rhs1 - m12 * rhs0) / det,
-        ]
+        [(p3 * rhs0 - m12 * rhs1) / det, (p1 * rhs1 - m12 * rhs0) / det]
     }
 
     /// Generalized force `B tau` of a motor torque.
@@ -124,12 +118,7 @@ impl<T: Real> Model<T> {
         let (sn, cs) = theta.sin_cos();
         let z = T::zero();
         [
-            [
-                q_ddot_r[0],
-                cs * q_ddot_r[1] - sn * theta_dot * q_dot_r[1],
-                z,
-                z,
-            ],
+            [q_ddot_r[0], cs * q_ddot_r[1] - sn * theta_dot * q_dot_r[1], z, z],
             [z, cs * q_ddot_r[0], q_ddot_r[1], -sn],
         ]
     }
@@ -140,10 +129,7 @@ impl<T: Real> Model<T> {
 pub fn regressor_times<T: Real>(y: &[[T; 4]; 2], pi: &Pi<T>) -> [T; 2] {
     let mut out = [T::zero(); 2];
     for (o, row) in out.iter_mut().zip(y) {
-        *o = row
-            .iter()
-            .zip(pi.0.iter())
-            .fold(T::zero(), |a, (&yi, &p)| a + yi * p);
+        *o = row.iter().zip(pi.0.iter()).fold(T::zero(), |a, (&yi, &p)| a + yi * p);
     }
     out
 }
@@ -187,10 +173,7 @@ mod tests {
     fn invalid_params_rejected() {
         let mut p = Params::<f64>::paper();
         p.wheel_radius = 0.0;
-        assert_eq!(
-            Model::try_new(p).unwrap_err(),
-            ParamError::NonPositive("wheel_radius")
-        );
+        assert_eq!(Model::try_new(p).unwrap_err(), ParamError::NonPositive("wheel_radius"));
     }
 
     proptest! {

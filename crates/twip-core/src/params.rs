@@ -22,15 +22,8 @@ pub struct Params<T> {
 }
 
 /// The field names of [`Params`], in declaration order (as used in scenario files).
-pub const PARAM_NAMES: [&str; 7] = [
-    "wheel_mass",
-    "wheel_inertia",
-    "body_mass",
-    "body_inertia",
-    "com_distance",
-    "wheel_radius",
-    "gravity",
-];
+pub const PARAM_NAMES: [&str; 7] =
+    ["wheel_mass", "wheel_inertia", "body_mass", "body_inertia", "com_distance", "wheel_radius", "gravity"];
 
 impl<T: Real> Params<T> {
     /// The paper's robot (appendix): `Mw = 0.076 kg, Jw = 3.42e-5 kg·m², Mp = 0.6 kg,

@@ -38,9 +38,7 @@ impl Real for f64 {
 #[inline]
 #[must_use]
 pub fn clamp<T: Real>(v: T, lo: T, hi: T) -> T {
-    if v.is_nan() {
-        lo
-    } else if v < lo {
+    if v.is_nan() || v < lo {
         lo
     } else if v > hi {
         hi

@@ -41,12 +41,7 @@ impl<T: Real> Reference<T> {
     /// The paper's task: from 0 to 10 m, minimum-jerk over 8 s.
     #[must_use]
     pub fn paper() -> Self {
-        Self {
-            kind: ReferenceKind::MinJerk,
-            start: T::zero(),
-            target: T::of(10.0),
-            duration: T::of(8.0),
-        }
+        Self { kind: ReferenceKind::MinJerk, start: T::zero(), target: T::of(10.0), duration: T::of(8.0) }
     }
 
     /// The setpoint at time `t` [s].
@@ -61,32 +56,16 @@ impl<T: Real> Reference<T> {
     pub fn at(&self, t: T) -> Setpoint<T> {
         let z = T::zero();
         match self.kind {
-            ReferenceKind::Hold => Setpoint {
-                x: self.start,
-                x_dot: z,
-                x_ddot: z,
-            },
-            ReferenceKind::Step => Setpoint {
-                x: self.target,
-                x_dot: z,
-                x_ddot: z,
-            },
+            ReferenceKind::Hold => Setpoint { x: self.start, x_dot: z, x_ddot: z },
+            ReferenceKind::Step => Setpoint { x: self.target, x_dot: z, x_ddot: z },
             ReferenceKind::MinJerk => {
                 let d = self.duration;
                 let dx = self.target - self.start;
                 if !(d > z) || t >= d {
-                    return Setpoint {
-                        x: self.target,
-                        x_dot: z,
-                        x_ddot: z,
-                    };
+                    return Setpoint { x: self.target, x_dot: z, x_ddot: z };
                 }
                 if t <= z {
-                    return Setpoint {
-                        x: self.start,
-                        x_dot: z,
-                        x_ddot: z,
-                    };
+                    return Setpoint { x: self.start, x_dot: z, x_ddot: z };
                 }
                 let s = t / d;
                 let (s2, s3) = (s * s, s * s * s);
@@ -95,11 +74,7 @@ impl<T: Real> Reference<T> {
                 let p = s3 * (c(10.0) - c(15.0) * s + c(6.0) * s2);
                 let v = s2 * (c(30.0) - c(60.0) * s + c(30.0) * s2) / d;
                 let a = s * (c(60.0) - c(180.0) * s + c(120.0) * s2) / (d * d);
-                Setpoint {
-                    x: self.start + dx * p,
-                    x_dot: dx * v,
-                    x_ddot: dx * a,
-                }
+                Setpoint { x: self.start + dx * p, x_dot: dx * v, x_ddot: dx * a }
             }
         }
     }

@@ -20,12 +20,7 @@ impl<T: Real> State<T> {
     /// A state from its four components.
     #[must_use]
     pub const fn new(x: T, theta: T, x_dot: T, theta_dot: T) -> Self {
-        Self {
-            x,
-            theta,
-            x_dot,
-            theta_dot,
-        }
+        Self { x, theta, x_dot, theta_dot }
     }
 
     /// At rest, upright, at the origin.
@@ -43,31 +38,19 @@ impl<T: Real> State<T> {
     /// A state from an array in the conventional order.
     #[must_use]
     pub const fn from_array(a: [T; 4]) -> Self {
-        Self {
-            x: a[0],
-            theta: a[1],
-            x_dot: a[2],
-            theta_dot: a[3],
-        }
+        Self { x: a[0], theta: a[1], x_dot: a[2], theta_dot: a[3] }
     }
 
     /// `true` when every component is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.x.is_finite()
-            && self.theta.is_finite()
-            && self.x_dot.is_finite()
-            && self.theta_dot.is_finite()
+        self.x.is_finite() && self.theta.is_finite() && self.x_dot.is_finite() && self.theta_dot.is_finite()
     }
 
     /// Largest absolute component (the infinity norm).
     #[must_use]
     pub fn max_abs(&self) -> T {
-        self.x
-            .abs()
-            .max(self.theta.abs())
-            .max(self.x_dot.abs())
-            .max(self.theta_dot.abs())
+        self.x.abs().max(self.theta.abs()).max(self.x_dot.abs()).max(self.theta_dot.abs())
     }
 
     /// Converts every component to another float type.
@@ -86,12 +69,7 @@ impl<T: Real> Add for State<T> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        Self::new(
-            self.x + o.x,
-            self.theta + o.theta,
-            self.x_dot + o.x_dot,
-            self.theta_dot + o.theta_dot,
-        )
+        Self::new(self.x + o.x, self.theta + o.theta, self.x_dot + o.x_dot, self.theta_dot + o.theta_dot)
     }
 }
 
@@ -99,12 +77,7 @@ impl<T: Real> Sub for State<T> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        Self::new(
-            self.x - o.x,
-            self.theta - o.theta,
-            self.x_dot - o.x_dot,
-            self.theta_dot - o.theta_dot,
-        )
+        Self::new(self.x - o.x, self.theta - o.theta, self.x_dot - o.x_dot, self.theta_dot - o.theta_dot)
     }
 }
 
@@ -112,11 +85,6 @@ impl<T: Real> Mul<T> for State<T> {
     type Output = Self;
     #[inline]
     fn mul(self, k: T) -> Self {
-        Self::new(
-            self.x * k,
-            self.theta * k,
-            self.x_dot * k,
-            self.theta_dot * k,
-        )
+        Self::new(self.x * k, self.theta * k, self.x_dot * k, self.theta_dot * k)
     }
 }

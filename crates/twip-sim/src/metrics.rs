@@ -23,12 +23,7 @@ pub struct FinalState {
 
 impl From<State<f64>> for FinalState {
     fn from(s: State<f64>) -> Self {
-        Self {
-            x: s.x,
-            theta: s.theta,
-            x_dot: s.x_dot,
-            theta_dot: s.theta_dot,
-        }
+        Self { x: s.x, theta: s.theta, x_dot: s.x_dot, theta_dot: s.theta_dot }
     }
 }
 
@@ -150,11 +145,7 @@ impl Metrics {
             duration: self.last_t,
             steps,
             target: self.target,
-            settling_time: if fall_time.is_some() {
-                None
-            } else {
-                self.inside_since
-            },
+            settling_time: if fall_time.is_some() { None } else { self.inside_since },
             overshoot: self.max_past,
             final_position_error: (last.x - self.target).abs(),
             time_to_upright: self.time_to_upright,

@@ -34,10 +34,7 @@ impl Plant {
     /// A plant with the given true model, actuated by its motor.
     #[must_use]
     pub fn new(model: Model<f64>) -> Self {
-        Self {
-            model,
-            actuation: Actuation::Underactuated,
-        }
+        Self { model, actuation: Actuation::Underactuated }
     }
 
     /// The state derivative at time `t` under `command`.

@@ -39,11 +39,7 @@ impl TorqueSignal {
     pub fn at(&self, t: f64) -> f64 {
         match self {
             Self::Constant { value } => *value,
-            Self::Sine {
-                amplitude,
-                omega,
-                phase,
-            } => amplitude * (omega * t + phase).sin(),
+            Self::Sine { amplitude, omega, phase } => amplitude * (omega * t + phase).sin(),
             Self::Table { t: ts, tau } => interpolate(ts, tau, t),
         }
     }
@@ -112,16 +108,8 @@ mod tests {
         let s = parse_torque_csv("t,tau\n0,0\n1,1\n2,0\n").unwrap();
         assert_eq!(s.at(1.5), 0.5);
         assert!(parse_torque_csv("t,tau\n").is_err());
-        assert!(
-            parse_torque_csv("0,0\n0,1\n")
-                .unwrap_err()
-                .contains("increasing")
-        );
-        assert!(
-            parse_torque_csv("0,0\n1,x\n")
-                .unwrap_err()
-                .contains("line 2")
-        );
+        assert!(parse_torque_csv("0,0\n0,1\n").unwrap_err().contains("increasing"));
+        assert!(parse_torque_csv("0,0\n1,x\n").unwrap_err().contains("line 2"));
         assert!(parse_torque_csv("0,0,0\n").is_err());
     }
 }

@@ -1,8 +1,9 @@
 //! The sampled-data loop: a controller sampled every `control_period`, its command held
 //! (zero-order hold) across integrator steps of size `dt`, like firmware on a real robot.
 
+use crate::lyapunov::{self, LyapunovMonitor};
 use crate::metrics::{Metrics, Summary};
-use crate::plant::{Command, Plant};
+use crate::plant::{Actuation, Command, Plant};
 use crate::scenario::Scenario;
 use crate::signal::TorqueSignal;
 use crate::trajectory::Trajectory;
@@ -68,6 +69,9 @@ pub enum SimError {
         /// Time [s].
         t: f64,
     },
+    /// A controller setting was rejected by the core (normally caught at load time).
+    #[error("invalid controller setting: {0}")]
+    Config(twip_core::ParamError),
     /// The adaptive integrator failed.
     #[error("integration failed at t = {t} s: {source}")]
     Integrator {
@@ -104,19 +108,12 @@ pub struct Setup<'a> {
     pub name: &'a str,
     /// Controller kind (for the summary).
     pub controller_kind: &'a str,
+    /// Logs Spong's Lyapunov function with the true inertia (the fully actuated twin).
+    pub lyapunov: Option<LyapunovMonitor>,
 }
 
 /// The fixed leading columns of `trajectory.csv`.
-pub const BASE_COLUMNS: [&str; 8] = [
-    "t",
-    "x",
-    "theta",
-    "x_dot",
-    "theta_dot",
-    "tau",
-    "x_ref",
-    "theta_ref",
-];
+pub const BASE_COLUMNS: [&str; 8] = ["t", "x", "theta", "x_dot", "theta_dot", "tau", "x_ref", "theta_ref"];
 
 /// Runs `controller` on `setup`; `record` keeps one trajectory row per control sample.
 pub fn simulate<C: Controller<f64>>(
@@ -127,16 +124,15 @@ pub fn simulate<C: Controller<f64>>(
     let cfg = setup.config;
     let plant = setup.plant;
     let names = controller.signal_names();
+    let lyap_cols: &[&str] = if setup.lyapunov.is_some() { &lyapunov::COLUMNS } else { &[] };
     let mut traj = record.then(|| {
         Trajectory::new(
-            BASE_COLUMNS
-                .iter()
-                .chain(names.iter())
-                .map(|s| s.to_string())
-                .collect(),
+            BASE_COLUMNS.iter().chain(names.iter()).chain(lyap_cols).map(|s| s.to_string()).collect(),
         )
     });
-    let mut row = vec![0.0; BASE_COLUMNS.len() + names.len()];
+    let n_ctrl = BASE_COLUMNS.len() + names.len();
+    let mut row = vec![0.0; n_ctrl + lyap_cols.len()];
+    let mut v_prev: Option<f64> = None;
     let mut metrics = Metrics::new(setup.reference.start, setup.reference.target);
     let n = cfg.samples();
     let m = cfg.substeps();
@@ -168,15 +164,31 @@ pub fn simulate<C: Controller<f64>>(
                 sp.x,
                 controller.theta_ref(),
             ]);
-            controller.signals(&mut row[8..]);
+            controller.signals(&mut row[8..n_ctrl]);
+            if let Some(mon) = &setup.lyapunov {
+                let v = mon.v(&s, &sp);
+                let v_dot = v_prev.map_or(f64::NAN, |p| (v - p) / cp);
+                v_prev = Some(v);
+                let v_dot = if v_dot.is_finite() { v_dot } else { 0.0 };
+                row[n_ctrl..].copy_from_slice(&[
+                    v,
+                    v_dot,
+                    mon.v_dot_bound(&s, &sp),
+                    LyapunovMonitor::x_norm(&s, &sp),
+                ]);
+            }
             tr.push(&row);
         }
         if last {
             break;
         }
+        let held = match (plant.actuation, controller.generalized_force()) {
+            (Actuation::FullyActuated, Some(f)) => Command::Generalized(f),
+            _ => Command::Torque(tau),
+        };
         let command_at = |tt: f64| match setup.open_loop {
             Some(sig) => Command::Torque(sig.at(tt)),
-            None => Command::Torque(tau),
+            None => held,
         };
         let sys = |tt: f64, x: &State<f64>| plant.derivative(tt, x, command_at(tt));
         let t0 = t;
@@ -192,10 +204,7 @@ pub fn simulate<C: Controller<f64>>(
                     steps += 1;
                     let te = tj + dt;
                     if !s.is_finite() {
-                        return Err(SimError::NonFiniteState {
-                            t: te,
-                            state: s.to_array(),
-                        });
+                        return Err(SimError::NonFiniteState { t: te, state: s.to_array() });
                     }
                     if s.theta.abs() > cfg.fall_angle {
                         fall_time = Some(te);
@@ -210,10 +219,7 @@ pub fn simulate<C: Controller<f64>>(
                 dp_h = out.next_h;
                 steps += u64::from(out.accepted);
                 if !s.is_finite() {
-                    return Err(SimError::NonFiniteState {
-                        t: t0 + cp,
-                        state: s.to_array(),
-                    });
+                    return Err(SimError::NonFiniteState { t: t0 + cp, state: s.to_array() });
                 }
                 if s.theta.abs() > cfg.fall_angle {
                     fall_time = Some(t0 + cp);
@@ -224,10 +230,7 @@ pub fn simulate<C: Controller<f64>>(
         t = fall_time.unwrap_or(k as f64 * cp);
     }
     let summary = metrics.finish(setup.name, setup.controller_kind, &s, fall_time, steps);
-    Ok(Run {
-        summary,
-        trajectory: traj,
-    })
+    Ok(Run { summary, trajectory: traj })
 }
 
 /// Runs a validated scenario with the controller it names.
@@ -241,7 +244,8 @@ pub fn run_scenario(sc: &Scenario, record: bool) -> Result<Run, SimError> {
         open_loop: sc.controller.open_loop_signal(),
         name: &sc.name,
         controller_kind: sc.controller.kind(),
+        lyapunov: sc.lyapunov_monitor(),
     };
-    let mut c = sc.controller.build();
+    let mut c = sc.controller.build().map_err(SimError::Config)?;
     simulate(&setup, &mut c, record)
 }

@@ -13,10 +13,7 @@ impl Trajectory {
     /// An empty table with the given column names.
     #[must_use]
     pub fn new(columns: Vec<String>) -> Self {
-        Self {
-            columns,
-            data: Vec::new(),
-        }
+        Self { columns, data: Vec::new() }
     }
 
     /// Column names.

@@ -17,7 +17,8 @@ fn check(name: &str) {
     let run = run_scenario(&sc, true).unwrap();
     assert!(!run.summary.fell, "{name} fell");
     let tr = run.trajectory.unwrap();
-    let reference = std::fs::read_to_string(root().join(format!("crates/twip-sim/tests/data/{name}.csv"))).unwrap();
+    let reference =
+        std::fs::read_to_string(root().join(format!("crates/twip-sim/tests/data/{name}.csv"))).unwrap();
     let mut worst = 0.0f64;
     let mut n = 0;
     for line in reference.lines().skip(1) {

@@ -16,20 +16,10 @@ pub fn line_of(text: &str, key: &str) -> Option<usize> {
         }
     }
     let pos = found?;
-    Some(
-        text[..pos.min(text.len())]
-            .bytes()
-            .filter(|&b| b == b'\n')
-            .count()
-            + 1,
-    )
+    Some(text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1)
 }
 
 /// 1-based line of a byte offset.
 pub fn line_at(text: &str, pos: usize) -> usize {
-    text.as_bytes()[..pos.min(text.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+    text.as_bytes()[..pos.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }

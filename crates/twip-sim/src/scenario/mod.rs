@@ -20,8 +20,8 @@ use crate::simulate::SimConfig;
 use std::path::{Path, PathBuf};
 use twip_core::{Model, Params, Reference, State};
 
-/// The built-in default scenario: the paper's Fig. 4 task.
-pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/default.toml");
+/// The built-in default scenario: the paper's Fig. 4 (`scenarios/fig4.toml`, compiled in).
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/fig4.toml");
 
 /// A validated scenario, ready to run.
 #[derive(Clone, Debug)]
@@ -62,22 +62,13 @@ impl Scenario {
 
     /// Validates a scenario given as TOML text; `origin` names it in errors. Relative paths inside
     /// it (torque files) resolve against the current directory.
-    pub fn from_toml_str(
-        text: &str,
-        origin: &str,
-        overrides: &[String],
-    ) -> Result<Self, ScenarioError> {
+    pub fn from_toml_str(text: &str, origin: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
         Self::load(text, origin, None, overrides)
     }
 
     /// The built-in default scenario (the paper's Fig. 4), with overrides.
     pub fn default_with(overrides: &[String]) -> Result<Self, ScenarioError> {
-        Self::load(
-            DEFAULT_SCENARIO,
-            "<built-in default scenario>",
-            None,
-            overrides,
-        )
+        Self::load(DEFAULT_SCENARIO, "<built-in default scenario>", None, overrides)
     }
 
     fn load(
@@ -87,13 +78,19 @@ impl Scenario {
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
         let spec = overrides::parse_with_overrides(text, origin, overrides)?;
-        let ctx = validate::Context {
-            origin,
-            text,
-            overrides,
-            dir: dir.map(PathBuf::from),
-        };
+        let ctx = validate::Context { origin, text, overrides, dir: dir.map(PathBuf::from) };
         validate::validate(&ctx, spec)
+    }
+
+    /// For the fully actuated twin under the robust law: the Lyapunov monitor (true inertia).
+    #[must_use]
+    pub fn lyapunov_monitor(&self) -> Option<crate::lyapunov::LyapunovMonitor> {
+        match (&self.controller, self.actuation) {
+            (ControllerConfig::Robust { config, .. }, Actuation::FullyActuated) => {
+                Some(crate::lyapunov::LyapunovMonitor::new(self.plant().model, config.gains))
+            }
+            _ => None,
+        }
     }
 
     /// The plant to simulate.
@@ -101,9 +98,6 @@ impl Scenario {
     pub fn plant(&self) -> Plant {
         // Params were validated at load time.
         let model = Model::try_new(self.params).unwrap_or_else(|_| unreachable!("validated"));
-        Plant {
-            model,
-            actuation: self.actuation,
-        }
+        Plant { model, actuation: self.actuation }
     }
 }

@@ -20,10 +20,7 @@ pub fn parse_override(arg: &str) -> Result<(Vec<String>, toml::Value), String> {
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(value.to_string()));
-    Ok((
-        key.split('.').map(|s| s.trim().to_string()).collect(),
-        parsed,
-    ))
+    Ok((key.split('.').map(|s| s.trim().to_string()).collect(), parsed))
 }
 
 fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
@@ -32,9 +29,7 @@ fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Res
     };
     let mut t = table;
     for p in parents {
-        let entry = t
-            .entry(p.clone())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let entry = t.entry(p.clone()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
         t = match entry {
             toml::Value::Table(tt) => tt,
             _ => return Err(format!("`{p}` is not a table, so it has no keys to set")),

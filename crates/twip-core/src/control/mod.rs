@@ -1,4 +1,13 @@
-//! The controller interface shared by simulation and firmware.
+//! The controller interface shared by simulation and firmware, and the paper's controllers.
+//!
+//! - [`spong`]: Spong's robust law (paper eqs 2.3–2.8) on the full regressor, its adaptive bound
+//!   and Slotine–Li parameter adaptation; used literally ([`literal`]) and on the fully actuated twin.
+//! - [`cascade`]: the design that balances the real (underactuated) robot: adaptive-robust position
+//!   loop on the balance point, Table 1 fuzzy balance loop.
+
+pub mod cascade;
+pub mod literal;
+pub mod spong;
 
 pub use crate::reference::Setpoint;
 use crate::{Real, State};
@@ -27,5 +36,18 @@ pub trait Controller<T: Real> {
     /// Writes the internal signals of the last sample into `out` (as many as fit).
     fn signals(&self, out: &mut [T]) {
         let _ = out;
+    }
+
+    /// For a controller of the fully actuated twin: the generalized force `[f_x, f_theta]` of the
+    /// last sample, which the plant then receives instead of the motor torque.
+    fn generalized_force(&self) -> Option<[T; 2]> {
+        None
+    }
+}
+
+/// Copies `values` into the front of `out`, as many as fit (a panic-free `copy_from_slice`).
+pub fn write_signals<T: Copy>(out: &mut [T], values: &[T]) {
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = *v;
     }
 }

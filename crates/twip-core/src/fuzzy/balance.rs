@@ -1,0 +1,174 @@
+//! The paper's fuzzy balance controller (section 3, Table 1).
+
+use super::aggregate::Defuzzifier;
+use super::engine::{Activation, Mamdani};
+use super::partition::normalize;
+use crate::{Controller, ParamError, Real, Setpoint, State};
+
+/// Settings of [`FuzzyBalance`]: the scale factors `E`, `DE`, `U` and the defuzzifier.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzyBalanceConfig<T> {
+    /// Tilt-error scale `E`: `e_n = clamp(e / E, -1, 1)` \[rad\].
+    pub e_scale: T,
+    /// Tilt-rate-error scale `DE`: `de_n = clamp(de / DE, -1, 1)` \[rad/s\].
+    pub de_scale: T,
+    /// Torque scale `U`: `tau = U u_n` \[N·m\].
+    pub u_scale: T,
+    /// How the aggregated output set is made crisp.
+    pub defuzzifier: Defuzzifier,
+}
+
+impl<T: Real> Default for FuzzyBalanceConfig<T> {
+    /// `E = 0.5 rad`, `DE = 2.5 rad/s`, `U = 1 N·m`, exact centroid.
+    fn default() -> Self {
+        Self {
+            e_scale: T::of(0.5),
+            de_scale: T::of(2.5),
+            u_scale: T::one(),
+            defuzzifier: Defuzzifier::Centroid,
+        }
+    }
+}
+
+impl<T: Real> FuzzyBalanceConfig<T> {
+    /// The names of the scale fields, as used in errors and scenario files.
+    pub const SCALE_NAMES: [&'static str; 3] = ["e_scale", "de_scale", "u_scale"];
+
+    /// Checks that every scale factor is finite and strictly positive; the error names the
+    /// first bad field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let values = [self.e_scale, self.de_scale, self.u_scale];
+        for (name, v) in Self::SCALE_NAMES.iter().zip(values) {
+            if !v.is_finite() {
+                return Err(ParamError::NonFinite(name));
+            }
+            if v <= T::zero() {
+                return Err(ParamError::NonPositive(name));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Everything one evaluation of [`FuzzyBalance`] computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FuzzyEval<T> {
+    /// Normalized tilt error `e_n in [-1, 1]`.
+    pub e_n: T,
+    /// Normalized tilt-rate error `de_n in [-1, 1]`.
+    pub de_n: T,
+    /// Normalized output `u_n in [-1, 1]`.
+    pub u_n: T,
+    /// Motor torque `tau = U u_n` \[N·m\].
+    pub tau: T,
+    /// The candidate rules and their firing strengths.
+    pub activation: Activation<T>,
+}
+
+/// Names of the signals [`FuzzyBalance`] reports through [`Controller::signals`]:
+/// the normalized inputs and output, then the four candidate firing strengths, strongest first.
+pub const SIGNAL_NAMES: [&str; 7] = ["e_n", "de_n", "u_n", "w1", "w2", "w3", "w4"];
+
+/// The paper's fuzzy balance controller: Table 1 on five sets, scaled by `E`, `DE`, `U`.
+///
+/// `e = theta - theta_ref`, `de = theta_dot - theta_dot_ref`, `e_n = clamp(e / E)`,
+/// `de_n = clamp(de / DE)`, `tau = U F(e_n, de_n)`. A NaN error is treated as 0 after
+/// normalization, so the torque is always finite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzyBalance<T> {
+    config: FuzzyBalanceConfig<T>,
+    engine: Mamdani<T, 5>,
+    last: FuzzyEval<T>,
+}
+
+impl<T: Real> FuzzyBalance<T> {
+    /// A controller with the given settings; fails if a scale factor is not finite and > 0.
+    pub fn try_new(config: FuzzyBalanceConfig<T>) -> Result<Self, ParamError> {
+        config.validate()?;
+        Ok(Self { config, engine: Mamdani::table1(), last: FuzzyEval::default() })
+    }
+
+    /// The paper's controller with the default settings of [`FuzzyBalanceConfig`].
+    #[must_use]
+    pub fn paper() -> Self {
+        Self { config: FuzzyBalanceConfig::default(), engine: Mamdani::table1(), last: FuzzyEval::default() }
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn config(&self) -> &FuzzyBalanceConfig<T> {
+        &self.config
+    }
+
+    /// The underlying Table 1 engine (normalized units).
+    #[must_use]
+    pub fn engine(&self) -> &Mamdani<T, 5> {
+        &self.engine
+    }
+
+    /// The normalized inputs `(e_n, de_n)` for the errors `e` \[rad\] and `de` \[rad/s\].
+    #[must_use]
+    pub fn normalize(&self, e: T, de: T) -> (T, T) {
+        (normalize(e / self.config.e_scale), normalize(de / self.config.de_scale))
+    }
+
+    /// The torque \[N·m\] for the tilt error `e = theta - theta_ref` \[rad\] and its rate
+    /// `de = theta_dot - theta_dot_ref` \[rad/s\].
+    #[inline]
+    #[must_use]
+    pub fn torque(&self, e: T, de: T) -> T {
+        let (e_n, de_n) = self.normalize(e, de);
+        self.config.u_scale * self.engine.evaluate(e_n, de_n, self.config.defuzzifier)
+    }
+
+    /// The torque \[N·m\] for tracking a tilt reference: [`torque`](Self::torque) of
+    /// `theta - theta_ref`, `theta_dot - theta_dot_ref`.
+    #[must_use]
+    pub fn torque_tracking(&self, theta: T, theta_dot: T, theta_ref: T, theta_dot_ref: T) -> T {
+        self.torque(theta - theta_ref, theta_dot - theta_dot_ref)
+    }
+
+    /// The torque with every intermediate value, for logging.
+    #[must_use]
+    pub fn evaluate(&self, e: T, de: T) -> FuzzyEval<T> {
+        let (e_n, de_n) = self.normalize(e, de);
+        let u_n = self.engine.evaluate(e_n, de_n, self.config.defuzzifier);
+        FuzzyEval {
+            e_n,
+            de_n,
+            u_n,
+            tau: self.config.u_scale * u_n,
+            activation: self.engine.activation(e_n, de_n),
+        }
+    }
+
+    /// The evaluation of the last [`Controller::control`] call (zeros after a reset).
+    #[must_use]
+    pub fn last(&self) -> &FuzzyEval<T> {
+        &self.last
+    }
+}
+
+/// Balance only: `theta_ref = 0`, `theta_dot_ref = 0`; the position setpoint is ignored.
+impl<T: Real> Controller<T> for FuzzyBalance<T> {
+    fn control(&mut self, _t: T, _dt: T, state: &State<T>, _setpoint: &Setpoint<T>) -> T {
+        self.last = self.evaluate(state.theta, state.theta_dot);
+        self.last.tau
+    }
+
+    fn reset(&mut self) {
+        self.last = FuzzyEval::default();
+    }
+
+    fn signal_names(&self) -> &'static [&'static str] {
+        &SIGNAL_NAMES
+    }
+
+    fn signals(&self, out: &mut [T]) {
+        let l = &self.last;
+        let [w1, w2, w3, w4] = l.activation.strongest().map(|f| f.strength);
+        for (o, v) in out.iter_mut().zip([l.e_n, l.de_n, l.u_n, w1, w2, w3, w4]) {
+            *o = v;
+        }
+    }
+}
