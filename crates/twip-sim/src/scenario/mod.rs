@@ -46,6 +46,11 @@ pub struct Scenario {
     pub reference: Reference<f64>,
     /// The controller.
     pub controller: ControllerConfig,
+    /// Seed of every random effect (wind gusts, sensor noise): top-level key `seed`.
+    pub seed: u64,
+    /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
+    /// `i` to stream `i`, so results do not depend on threads or sharding). 0 for a single run.
+    pub noise_stream: u64,
 }
 
 impl Scenario {

@@ -10,6 +10,8 @@ pub struct ScenarioSpec {
     pub name: Option<String>,
     /// Free text describing the scenario.
     pub description: Option<String>,
+    /// Seed of every random effect (a non-negative integer).
+    pub seed: Option<i64>,
     /// True physical parameters of the simulated robot.
     pub plant: ParamsSpec,
     /// Initial state.

@@ -197,6 +197,11 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
 
     let controller = controller(ctx, spec.controller.unwrap_or_default(), actuation)?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
+    let seed = match spec.seed {
+        None => 0,
+        Some(v) if v >= 0 => v as u64,
+        Some(v) => return Err(ctx.err("seed", format!("must be a non-negative integer (got {v})"))),
+    };
     Ok(Scenario {
         name,
         origin: ctx.origin.to_string(),
@@ -208,6 +213,8 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
         sim,
         reference,
         controller,
+        seed,
+        noise_stream: 0,
     })
 }
 
