@@ -4,12 +4,14 @@ controller") computed with scikit-fuzzy, for crates/twip-core/tests/fuzzy_skfuzz
 
 Pinned versions (the CSV in the repo was produced with exactly these):
 
-    python 3.11, scikit-fuzzy==0.5.0, numpy==2.4.6, scipy==1.17.1, networkx==3.6.1
+    python 3.11, scikit-fuzzy==0.5.0, numpy==2.4.6, scipy==1.17.1, networkx==3.6.1,
+    packaging==26.4 (skfuzzy 0.5.0 imports `packaging` without declaring it)
 
 Setup and run from the repository root:
 
     python3 -m venv /tmp/skfuzzy-venv
-    /tmp/skfuzzy-venv/bin/pip install scikit-fuzzy==0.5.0 numpy==2.4.6 scipy==1.17.1 networkx==3.6.1
+    /tmp/skfuzzy-venv/bin/pip install scikit-fuzzy==0.5.0 numpy==2.4.6 scipy==1.17.1 \
+        networkx==3.6.1 packaging==26.4
     /tmp/skfuzzy-venv/bin/python tools/reference/fuzzy_skfuzzy.py
 
 Writes crates/twip-core/tests/data/fuzzy_skfuzzy.csv with columns e_n,de_n,centroid,bisector,mom.
@@ -25,9 +27,11 @@ universe sampled on UNIVERSE_POINTS points of [-1, 1] and the aggregate evaluate
   (the interpolant differs from the true aggregate near kinks). Where the half-area point is a
   whole gap (aggregate 0 on an interval) skfuzzy returns the gap's left end, twip the midpoint;
   with Table 1 the fired output sets are always contiguous, so no gap occurs on this grid.
+  (skfuzzy 0.5.0 also leaves accum_area at 0 for zero-area segments, which would corrupt its
+  sub-area if the half-area segment followed one; that cannot happen for these aggregates.)
 * mom: np.mean(x[mfx == mfx.max()]), the mean of the SAMPLE POINTS at exactly the maximum. On a
-  plateau this is the Lebesgue mean of the plateau to within one sample step (the plateau ends
-  are not samples); at clip height 1 the maximum is a single point (a set's centre), which is
+  plateau this is the Lebesgue mean of the plateau to within one sample step (plateau ends
+  off the sample grid are rounded inward); at clip height 1 the maximum is a single point (a set's centre), which is
   a sample here, so both definitions give that centre. The definitions part only where two
   clip heights tie in exact arithmetic but not in floating point (then skfuzzy drops one
   plateau); on this grid no two different output sets tie at the maximum except where the
@@ -35,7 +39,10 @@ universe sampled on UNIVERSE_POINTS points of [-1, 1] and the aggregate evaluate
 
 The cross-check at the end runs the same system through skfuzzy's high-level control API
 (ControlSystem/ControlSystemSimulation), which inserts the clip corners into the universe, and
-prints its largest difference from the low-level values written to the CSV.
+prints its largest difference from the low-level values written to the CSV (last run:
+centroid 3.3e-9, bisector 1.9e-9, mom 1.0e-4, i.e. one sample step). On the 21 x 21 grid all clip
+corners fall on samples, so skfuzzy is exact there to rounding; the off-grid EXTRA points are
+where its sampling shows.
 """
 
 import csv

@@ -57,7 +57,7 @@ pub struct Dopri5Config<T> {
     pub rtol: T,
     /// Absolute tolerance per component.
     pub atol: T,
-    /// Smallest substep allowed before giving up [s].
+    /// Smallest substep allowed before giving up \[s\].
     pub h_min: T,
     /// Largest number of substeps (accepted or rejected) per call.
     pub max_substeps: u32,

@@ -90,14 +90,14 @@ impl<T: Real> Model<T> {
         self.derivative_generalized(s, self.torque_force(tau))
     }
 
-    /// Time derivative of the state under a generalized force `f = [f_x [N], f_theta [N·m]]`.
+    /// Time derivative of the state under a generalized force `f = [f_x \[N\], f_theta [N·m]]`.
     #[must_use]
     pub fn derivative_generalized(&self, s: &State<T>, f: [T; 2]) -> State<T> {
         let [xdd, tdd] = self.accelerations(s, f);
         State::new(s.x_dot, s.theta_dot, xdd, tdd)
     }
 
-    /// Total mechanical energy [J]: kinetic `½ q_dotᵀ M q_dot` plus potential `pi4 cos(theta)`
+    /// Total mechanical energy \[J\]: kinetic `½ q_dotᵀ M q_dot` plus potential `pi4 cos(theta)`
     /// (zero potential at the axle height).
     #[must_use]
     pub fn energy(&self, s: &State<T>) -> T {

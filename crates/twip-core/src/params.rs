@@ -5,17 +5,17 @@ use crate::{ParamError, Real};
 /// Physical parameters of a two-wheeled inverted pendulum (paper appendix), SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
-    /// Mass of the wheels `Mw` [kg].
+    /// Mass of the wheels `Mw` \[kg\].
     pub wheel_mass: T,
     /// Moment of inertia of the wheels about the axle `Jw` [kg·m²].
     pub wheel_inertia: T,
-    /// Mass of the body (pole) `Mp` [kg].
+    /// Mass of the body (pole) `Mp` \[kg\].
     pub body_mass: T,
     /// Moment of inertia of the body about its centre of mass `Jp` [kg·m²].
     pub body_inertia: T,
-    /// Distance from the axle to the body's centre of mass `l` [m].
+    /// Distance from the axle to the body's centre of mass `l` \[m\].
     pub com_distance: T,
-    /// Wheel radius `r` [m].
+    /// Wheel radius `r` \[m\].
     pub wheel_radius: T,
     /// Gravitational acceleration `g` [m/s²].
     pub gravity: T,
@@ -100,12 +100,12 @@ impl<T: Real> Params<T> {
 }
 
 /// Lumped parameter vector `pi`:
-/// `pi1 = Mw + Mp + Jw/r²` [kg], `pi2 = Mp l` [kg·m], `pi3 = Jp + Mp l²` [kg·m²], `pi4 = Mp g l` [N·m].
+/// `pi1 = Mw + Mp + Jw/r²` \[kg\], `pi2 = Mp l` [kg·m], `pi3 = Jp + Mp l²` [kg·m²], `pi4 = Mp g l` [N·m].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pi<T>(pub [T; 4]);
 
 impl<T: Real> Pi<T> {
-    /// `pi1 = Mw + Mp + Jw/r²` [kg].
+    /// `pi1 = Mw + Mp + Jw/r²` \[kg\].
     #[must_use]
     pub const fn pi1(&self) -> T {
         self.0[0]

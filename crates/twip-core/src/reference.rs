@@ -5,7 +5,7 @@ use crate::Real;
 /// Desired position, velocity and acceleration at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Setpoint<T> {
-    /// Desired position `x_d` [m].
+    /// Desired position `x_d` \[m\].
     pub x: T,
     /// Desired velocity `x_dot_d` [m/s].
     pub x_dot: T,
@@ -29,11 +29,11 @@ pub enum ReferenceKind {
 pub struct Reference<T> {
     /// Shape of the trajectory.
     pub kind: ReferenceKind,
-    /// Initial position [m].
+    /// Initial position \[m\].
     pub start: T,
-    /// Final position [m].
+    /// Final position \[m\].
     pub target: T,
-    /// Duration of the move [s] (min-jerk only; must be > 0).
+    /// Duration of the move \[s\] (min-jerk only; must be > 0).
     pub duration: T,
 }
 
@@ -44,7 +44,7 @@ impl<T: Real> Reference<T> {
         Self { kind: ReferenceKind::MinJerk, start: T::zero(), target: T::of(10.0), duration: T::of(8.0) }
     }
 
-    /// The setpoint at time `t` [s].
+    /// The setpoint at time `t` \[s\].
     ///
     /// ```
     /// use twip_core::{Reference, ReferenceKind};

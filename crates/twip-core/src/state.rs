@@ -6,9 +6,9 @@ use core::ops::{Add, Mul, Sub};
 /// State of the robot, in the fixed order `[x, theta, x_dot, theta_dot]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State<T> {
-    /// Wheel axle position along the track [m].
+    /// Wheel axle position along the track \[m\].
     pub x: T,
-    /// Body angle from the upright, positive leaning toward `+x` [rad].
+    /// Body angle from the upright, positive leaning toward `+x` \[rad\].
     pub theta: T,
     /// Wheel axle velocity [m/s].
     pub x_dot: T,

@@ -3,17 +3,17 @@
 use serde::Serialize;
 use twip_core::State;
 
-/// Half-width of the settling band around the target [m] (1 cm).
+/// Half-width of the settling band around the target \[m\] (1 cm).
 pub const SETTLING_BAND: f64 = 0.01;
-/// Tilt below which the robot counts as upright for `time_to_upright` [rad].
+/// Tilt below which the robot counts as upright for `time_to_upright` \[rad\].
 pub const UPRIGHT_ANGLE: f64 = 0.05;
 
 /// Final state in `summary.json`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct FinalState {
-    /// Position [m].
+    /// Position \[m\].
     pub x: f64,
-    /// Tilt [rad].
+    /// Tilt \[rad\].
     pub theta: f64,
     /// Velocity [m/s].
     pub x_dot: f64,
@@ -36,11 +36,11 @@ pub struct Summary {
     pub controller: String,
     /// `true` when `|theta|` exceeded the fall angle.
     pub fell: bool,
-    /// Time of the fall [s], if any.
+    /// Time of the fall \[s\], if any.
     pub fall_time: Option<f64>,
     /// State at the end of the run (at the fall, if it fell).
     pub final_state: FinalState,
-    /// Largest `|theta|` over the run [rad].
+    /// Largest `|theta|` over the run \[rad\].
     pub max_abs_theta: f64,
     /// Largest `|tau|` [N·m].
     pub peak_abs_tau: f64,
@@ -48,19 +48,19 @@ pub struct Summary {
     pub rms_tau: f64,
     /// Control energy `∫ tau² dt` [N²·m²·s].
     pub control_energy: f64,
-    /// Simulated time actually covered [s].
+    /// Simulated time actually covered \[s\].
     pub duration: f64,
     /// Integrator steps taken (accepted substeps for the adaptive integrator).
     pub steps: u64,
-    /// Position target [m].
+    /// Position target \[m\].
     pub target: f64,
-    /// Last entry into `|x - target| < 1 cm` (null if the run did not end inside the band) [s].
+    /// Last entry into `|x - target| < 1 cm` (null if the run did not end inside the band) \[s\].
     pub settling_time: Option<f64>,
-    /// Largest excursion past the target in the direction of travel [m] (0 if none).
+    /// Largest excursion past the target in the direction of travel \[m\] (0 if none).
     pub overshoot: f64,
-    /// `|x - target|` at the end [m].
+    /// `|x - target|` at the end \[m\].
     pub final_position_error: f64,
-    /// First time `|theta| < 0.05 rad` [s].
+    /// First time `|theta| < 0.05 rad` \[s\].
     pub time_to_upright: Option<f64>,
 }
 
@@ -81,7 +81,7 @@ pub struct Metrics {
 }
 
 impl Metrics {
-    /// A fresh accumulator for a move from `start` to `target` [m].
+    /// A fresh accumulator for a move from `start` to `target` \[m\].
     #[must_use]
     pub fn new(start: f64, target: f64) -> Self {
         Self {

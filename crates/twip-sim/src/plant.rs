@@ -17,7 +17,7 @@ pub enum Actuation {
 pub enum Command {
     /// Motor torque [N·m].
     Torque(f64),
-    /// Generalized force `[f_x [N], f_theta [N·m]]` (fully actuated twin only).
+    /// Generalized force `[f_x \[N\], f_theta [N·m]]` (fully actuated twin only).
     Generalized([f64; 2]),
 }
 

@@ -14,12 +14,12 @@ pub enum TorqueSignal {
         amplitude: f64,
         /// Angular frequency [rad/s].
         omega: f64,
-        /// Phase [rad].
+        /// Phase \[rad\].
         phase: f64,
     },
     /// Piecewise-linear interpolation of samples `(t_i, tau_i)`, held constant outside their range.
     Table {
-        /// Strictly increasing sample times [s].
+        /// Strictly increasing sample times \[s\].
         t: Vec<f64>,
         /// Torque samples [N·m].
         tau: Vec<f64>,
@@ -27,7 +27,7 @@ pub enum TorqueSignal {
 }
 
 impl TorqueSignal {
-    /// The torque at time `t` [s].
+    /// The torque at time `t` \[s\].
     ///
     /// ```
     /// use twip_sim::signal::TorqueSignal;

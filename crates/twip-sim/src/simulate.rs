@@ -13,15 +13,15 @@ use twip_core::{Controller, Integrator, Reference, State};
 /// Timing and termination settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
-    /// Integrator step [s] (the first trial substep for the adaptive integrator).
+    /// Integrator step \[s\] (the first trial substep for the adaptive integrator).
     pub dt: f64,
-    /// Controller sample period [s], an integer multiple of `dt`.
+    /// Controller sample period \[s\], an integer multiple of `dt`.
     pub control_period: f64,
     /// Integration method.
     pub integrator: Integrator,
-    /// The run stops as a fall when `|theta|` exceeds this [rad].
+    /// The run stops as a fall when `|theta|` exceeds this \[rad\].
     pub fall_angle: f64,
 }
 
@@ -58,7 +58,7 @@ pub enum SimError {
     /// The state became NaN or infinite.
     #[error("the state became non-finite at t = {t} s (state {state:?})")]
     NonFiniteState {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// The offending state.
         state: [f64; 4],
@@ -66,7 +66,7 @@ pub enum SimError {
     /// The controller returned a non-finite command.
     #[error("the controller returned a non-finite torque at t = {t} s")]
     NonFiniteCommand {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
     },
     /// A controller setting was rejected by the core (normally caught at load time).
@@ -75,7 +75,7 @@ pub enum SimError {
     /// The adaptive integrator failed.
     #[error("integration failed at t = {t} s: {source}")]
     Integrator {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// Cause.
         source: StepError,

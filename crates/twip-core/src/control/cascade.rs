@@ -11,7 +11,7 @@
 //! ```text
 //! ỹ = x + h0 θ - x_d,   ỹ' = x' + h0 θ' - x_d',   ÿ_r = x_d'' - λ ỹ',   σ = ỹ' + λ ỹ
 //! w = ÿ_r σ,   u = -ρ̂ sign(w) if |w| > ε else -ρ̂ w / ε
-//! F = ÿ_r (π1 + u) - k σ                                   (a force [N])
+//! F = ÿ_r (π1 + u) - k σ                                   (a force \[N\])
 //! v = (F / π1) (r π1 + π2 cos θ) / π4,   θ_ref = asin(clamp(v, ±sin θ_max))
 //! ```
 //! **Inner loop** — `τ = U F_fuzzy(clamp(e/E), clamp(de/DE))`, `e = θ - θ_ref`, `de = θ'`.
@@ -37,11 +37,11 @@ pub struct CascadeConfig<T> {
     pub time_scale: T,
     /// Gain factor `g` multiplying `k` (1 for the paper's robot; `π1/0.714 kg` with auto scaling).
     pub gain_factor: T,
-    /// Uncertainty bound `ρ` [kg] (fixed bound; the initial value is `adapt.rho0` when adaptive).
+    /// Uncertainty bound `ρ` \[kg\] (fixed bound; the initial value is `adapt.rho0` when adaptive).
     pub rho: T,
     /// Boundary layer `ε` [m²/s³] (the units of `w`).
     pub eps: T,
-    /// Largest tilt reference `θ_max` [rad], in (0, π/2).
+    /// Largest tilt reference `θ_max` \[rad\], in (0, π/2).
     pub theta_max: T,
     /// The inner fuzzy loop.
     pub fuzzy: FuzzyBalanceConfig<T>,
@@ -145,7 +145,7 @@ impl<T: Real> CascadeConfig<T> {
     }
 }
 
-/// The balance-point offset `h0 = (π2 + π3/r) / (π1 + π2/r)` [m].
+/// The balance-point offset `h0 = (π2 + π3/r) / (π1 + π2/r)` \[m\].
 #[must_use]
 pub fn balance_offset<T: Real>(pi: &Pi<T>, r: T) -> T {
     (pi.pi2() + pi.pi3() / r) / (pi.pi1() + pi.pi2() / r)
@@ -165,17 +165,17 @@ pub fn position_zero<T: Real>(nominal: &Model<T>) -> T {
 /// Everything one sample of the cascade computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CascadeTerms<T> {
-    /// Balance-point error `ỹ` [m].
+    /// Balance-point error `ỹ` \[m\].
     pub y_tilde: T,
     /// `σ = ỹ' + λ ỹ` [m/s].
     pub sigma: T,
     /// `w = ÿ_r σ` [m²/s³].
     pub w: T,
-    /// Robust term `u` [kg].
+    /// Robust term `u` \[kg\].
     pub u: T,
-    /// Outer-loop force `F` [N].
+    /// Outer-loop force `F` \[N\].
     pub force: T,
-    /// Tilt reference `θ_ref` [rad].
+    /// Tilt reference `θ_ref` \[rad\].
     pub theta_ref: T,
     /// The inner fuzzy evaluation.
     pub fuzzy: FuzzyEval<T>,
@@ -226,13 +226,13 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
         Ok(c)
     }
 
-    /// The balance-point offset `h0` [m] this controller uses.
+    /// The balance-point offset `h0` \[m\] this controller uses.
     #[must_use]
     pub fn h0(&self) -> T {
         self.h0
     }
 
-    /// The current bound estimate `ρ̂` [kg].
+    /// The current bound estimate `ρ̂` \[kg\].
     #[must_use]
     pub fn rho_hat(&self) -> T {
         self.rho_hat

@@ -17,13 +17,13 @@ use crate::{Real, State};
 /// Adaptive estimates live inside the implementor and are advanced with the `dt` passed in, so the
 /// same code runs in the simulator and on the robot.
 pub trait Controller<T: Real> {
-    /// The motor torque [N·m] for the sample at time `t` [s], `dt` [s] after the previous sample.
+    /// The motor torque [N·m] for the sample at time `t` \[s\], `dt` \[s\] after the previous sample.
     fn control(&mut self, t: T, dt: T, state: &State<T>, setpoint: &Setpoint<T>) -> T;
 
     /// Returns the controller to its initial internal state.
     fn reset(&mut self);
 
-    /// The tilt reference the controller used at its last sample [rad] (0 if it has none).
+    /// The tilt reference the controller used at its last sample \[rad\] (0 if it has none).
     fn theta_ref(&self) -> T {
         T::zero()
     }

@@ -28,17 +28,17 @@ pub struct ScenarioSpec {
 #[derive(Debug, Default, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ParamsSpec {
-    /// `Mw` [kg].
+    /// `Mw` \[kg\].
     pub wheel_mass: Option<f64>,
     /// `Jw` [kg·m²].
     pub wheel_inertia: Option<f64>,
-    /// `Mp` [kg].
+    /// `Mp` \[kg\].
     pub body_mass: Option<f64>,
     /// `Jp` [kg·m²].
     pub body_inertia: Option<f64>,
-    /// `l` [m].
+    /// `l` \[m\].
     pub com_distance: Option<f64>,
-    /// `r` [m].
+    /// `r` \[m\].
     pub wheel_radius: Option<f64>,
     /// `g` [m/s²].
     pub gravity: Option<f64>,
@@ -50,9 +50,9 @@ pub struct ParamsSpec {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialSpec {
-    /// [m]
+    /// \[m\]
     pub x: Option<f64>,
-    /// [rad]
+    /// \[rad\]
     pub theta: Option<f64>,
     /// [m/s]
     pub x_dot: Option<f64>,
@@ -64,15 +64,15 @@ pub struct InitialSpec {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulationSpec {
-    /// [s]
+    /// \[s\]
     pub duration: Option<f64>,
-    /// [s]
+    /// \[s\]
     pub dt: Option<f64>,
-    /// [s]
+    /// \[s\]
     pub control_period: Option<f64>,
     /// `"rk4"`, `"euler"` or `"dopri5"`.
     pub integrator: Option<String>,
-    /// [rad], in (0, pi].
+    /// \[rad\], in (0, pi].
     pub fall_angle: Option<f64>,
 }
 
@@ -82,9 +82,9 @@ pub struct SimulationSpec {
 pub struct ReferenceSpec {
     /// `"min_jerk"`, `"step"` or `"hold"`.
     pub kind: Option<String>,
-    /// Final position [m].
+    /// Final position \[m\].
     pub target: Option<f64>,
-    /// Duration of the move [s].
+    /// Duration of the move \[s\].
     pub duration: Option<f64>,
 }
 
@@ -112,7 +112,7 @@ pub enum TorqueSpec {
         amplitude: f64,
         /// [rad/s]
         omega: f64,
-        /// [rad]
+        /// \[rad\]
         #[serde(default)]
         phase: f64,
     },
@@ -148,7 +148,7 @@ impl GainSpec {
 #[derive(Debug, Default, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FuzzySpec {
-    /// `E` [rad].
+    /// `E` \[rad\].
     pub e_scale: Option<f64>,
     /// `DE` [rad/s].
     pub de_scale: Option<f64>,
@@ -186,11 +186,11 @@ pub struct CascadeSpec {
     pub time_scale: Option<f64>,
     /// `"paper"` (the constants for the paper's robot) or `"auto"` (derived from the belief).
     pub scaling: Option<String>,
-    /// Bound `ρ` [kg].
+    /// Bound `ρ` \[kg\].
     pub rho: Option<f64>,
     /// Boundary layer `ε` [m²/s³].
     pub eps: Option<f64>,
-    /// Largest tilt reference [rad].
+    /// Largest tilt reference \[rad\].
     pub theta_max: Option<f64>,
     /// Slotine–Li adaptation gain for `π1` (kind `"slotine_li"` only).
     pub gamma: Option<f64>,
