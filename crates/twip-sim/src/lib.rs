@@ -11,6 +11,7 @@
 //! ```
 
 pub mod controllers;
+pub mod effects;
 pub mod lyapunov;
 pub mod metrics;
 pub mod plant;

@@ -1,5 +1,7 @@
-//! The simulated plant: the core model plus how the controller's command enters it.
+//! The simulated plant: the true model, how commands enter it, and the physical effects acting
+//! on it (friction, disturbances, slope, motor).
 
+use crate::effects::{Disturbance, Friction, Motor};
 use twip_core::{Model, State};
 
 /// How the controller's command reaches the plant.
@@ -15,9 +17,9 @@ pub enum Actuation {
 /// The command held by the zero-order hold between control samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Command {
-    /// Motor torque [N·m].
+    /// Motor torque command \[N·m\] (the motor model, if any, turns it into the wheel torque).
     Torque(f64),
-    /// Generalized force `[f_x \[N\], f_theta [N·m]]` (fully actuated twin only).
+    /// Generalized force `[f_x [N], f_theta [N·m]]` (fully actuated twin only).
     Generalized([f64; 2]),
 }
 
@@ -28,22 +30,82 @@ pub struct Plant {
     pub model: Model<f64>,
     /// How commands enter.
     pub actuation: Actuation,
+    /// Wheel and bearing friction.
+    pub friction: Option<Friction>,
+    /// External disturbances (wind gusts already drawn).
+    pub disturbances: Vec<Disturbance>,
+    /// Ground inclination \[rad\], positive uphill toward +x.
+    pub slope: f64,
+    /// DC motor between the torque command and the wheel.
+    pub motor: Option<Motor>,
 }
 
 impl Plant {
-    /// A plant with the given true model, actuated by its motor.
+    /// The bare plant: the true model, actuated by an ideal motor, no effects.
     #[must_use]
     pub fn new(model: Model<f64>) -> Self {
-        Self { model, actuation: Actuation::Underactuated }
+        Self {
+            model,
+            actuation: Actuation::Underactuated,
+            friction: None,
+            disturbances: Vec::new(),
+            slope: 0.0,
+            motor: None,
+        }
+    }
+
+    /// The torque the wheel receives for a held torque command in state `s`.
+    #[must_use]
+    pub fn wheel_torque(&self, s: &State<f64>, tau_cmd: f64) -> f64 {
+        match &self.motor {
+            Some(m) => m.torque(tau_cmd, s.x_dot / self.model.params().wheel_radius - s.theta_dot),
+            None => tau_cmd,
+        }
     }
 
     /// The state derivative at time `t` under `command`.
     #[must_use]
-    pub fn derivative(&self, _t: f64, s: &State<f64>, command: Command) -> State<f64> {
-        let f = match command {
-            Command::Torque(tau) => self.model.torque_force(tau),
+    pub fn derivative(&self, t: f64, s: &State<f64>, command: Command) -> State<f64> {
+        let r = self.model.params().wheel_radius;
+        let mut f = match command {
+            Command::Torque(tau) => self.model.torque_force(self.wheel_torque(s, tau)),
             Command::Generalized(f) => f,
         };
-        self.model.derivative_generalized(s, f)
+        if let Some(fr) = &self.friction {
+            let d = fr.force(s, r);
+            f = [f[0] + d[0], f[1] + d[1]];
+        }
+        for dist in &self.disturbances {
+            let d = dist.force(t, s, self.slope, r);
+            f = [f[0] + d[0], f[1] + d[1]];
+        }
+        if self.slope == 0.0 {
+            self.model.derivative_generalized(s, f)
+        } else {
+            let [xdd, tdd] = self.accelerations_on_slope(s, f);
+            State::new(s.x_dot, s.theta_dot, xdd, tdd)
+        }
+    }
+
+    /// Accelerations on ground inclined by `α = slope`, `theta` still measured from the vertical
+    /// and `x` along the incline. Lagrange's equations with
+    /// `T = ½ π1 x'² + π2 cos(θ + α) x' θ' + ½ π3 θ'²`, `V = (Mw + Mp) g x sin α + π4 cos θ`:
+    /// ```text
+    /// π1 x'' + π2 cos(θ+α) θ'' = f_x + π2 sin(θ+α) θ'² - (Mw + Mp) g sin α
+    /// π2 cos(θ+α) x'' + π3 θ'' = f_θ + π4 sin θ
+    /// ```
+    /// (`α = 0` gives eqs 4.3/4.4.)
+    #[must_use]
+    pub fn accelerations_on_slope(&self, s: &State<f64>, f: [f64; 2]) -> [f64; 2] {
+        let p = self.model.params();
+        let pi = self.model.pi();
+        let a = self.slope;
+        let (sa, ca) = (s.theta + a).sin_cos();
+        let m12 = pi.pi2() * ca;
+        let rhs0 = f[0] + pi.pi2() * sa * s.theta_dot * s.theta_dot
+            - (p.wheel_mass + p.body_mass) * p.gravity * a.sin();
+        let rhs1 = f[1] + pi.pi4() * s.theta.sin();
+        let det = pi.pi1() * pi.pi3() - m12 * m12;
+        [(pi.pi3() * rhs0 - m12 * rhs1) / det, (pi.pi1() * rhs1 - m12 * rhs0) / det]
     }
 }

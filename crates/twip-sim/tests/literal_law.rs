@@ -2,7 +2,6 @@
 //! theorem holding on the fully actuated twin (docs/PAPER.md).
 
 use std::path::PathBuf;
-use twip_sim::lyapunov::LyapunovMonitor;
 use twip_sim::{Scenario, run_scenario};
 
 fn load(name: &str, set: &[&str]) -> Scenario {

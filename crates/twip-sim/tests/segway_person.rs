@@ -33,7 +33,9 @@ fn person_sized_segway_with_a_wrong_belief() {
         let set: Vec<String> = keys
             .iter()
             .enumerate()
-            .map(|(i, k)| format!("controller.nominal.{k}={}", base[i] * if mask & (1 << i) != 0 { 1.3 } else { 0.7 }))
+            .map(|(i, k)| {
+                format!("controller.nominal.{k}={}", base[i] * if mask & (1 << i) != 0 { 1.3 } else { 0.7 })
+            })
             .collect();
         let s = run_scenario(&Scenario::from_file(&path(), &set).unwrap(), false).unwrap().summary;
         assert!(!s.fell && s.settling_time.is_some(), "belief corner {mask:05b}: {s:?}");

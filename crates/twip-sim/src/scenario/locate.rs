@@ -8,8 +8,17 @@ pub fn line_of(text: &str, key: &str) -> Option<usize> {
     let mut table = root.get_ref();
     let mut found = None;
     for part in key.split('.') {
-        let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part)?;
+        let (name, index) = super::overrides::split_index(part).ok()?;
+        let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name)?;
         found = Some(v.span().start);
+        let v = match (v.get_ref(), index) {
+            (DeValue::Array(items), Some(i)) => {
+                let item = items.get(i)?;
+                found = Some(item.span().start);
+                item
+            }
+            _ => v,
+        };
         match v.get_ref() {
             DeValue::Table(t) => table = t,
             _ => break,

@@ -6,6 +6,7 @@
 //! 2. `--set section.key=value` overrides are applied to the parsed table and deserialized again;
 //! 3. every value is range-checked and defaults (the paper's robot and task) fill the gaps.
 
+mod effects;
 mod error;
 mod locate;
 pub mod overrides;
@@ -46,6 +47,8 @@ pub struct Scenario {
     pub reference: Reference<f64>,
     /// The controller.
     pub controller: ControllerConfig,
+    /// Friction, disturbances, actuator, sensors, events.
+    pub effects: crate::effects::Effects,
     /// Seed of every random effect (wind gusts, sensor noise): top-level key `seed`.
     pub seed: u64,
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
@@ -103,6 +106,14 @@ impl Scenario {
     pub fn plant(&self) -> Plant {
         // Params were validated at load time.
         let model = Model::try_new(self.params).unwrap_or_else(|_| unreachable!("validated"));
-        Plant { model, actuation: self.actuation }
+        let e = &self.effects;
+        Plant {
+            model,
+            actuation: self.actuation,
+            friction: e.friction,
+            disturbances: e.disturbances.clone(),
+            slope: e.slope,
+            motor: e.actuator.motor,
+        }
     }
 }

@@ -23,17 +23,43 @@ pub fn parse_override(arg: &str) -> Result<(Vec<String>, toml::Value), String> {
     Ok((key.split('.').map(|s| s.trim().to_string()).collect(), parsed))
 }
 
+/// Splits a path segment `name[i]` into `("name", Some(i))`; a plain `name` gives `("name", None)`.
+pub fn split_index(segment: &str) -> Result<(&str, Option<usize>), String> {
+    match segment.split_once('[') {
+        None => Ok((segment, None)),
+        Some((name, rest)) => {
+            let idx = rest
+                .strip_suffix(']')
+                .and_then(|i| i.parse::<usize>().ok())
+                .ok_or_else(|| format!("`{segment}`: an index is written `name[0]`, `name[1]`, ..."))?;
+            Ok((name, Some(idx)))
+        }
+    }
+}
+
 fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
     let Some((last, parents)) = path.split_last() else {
         return Err("empty key".into());
     };
     let mut t = table;
     for p in parents {
-        let entry = t.entry(p.clone()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        t = match entry {
-            toml::Value::Table(tt) => tt,
+        let (name, index) = split_index(p)?;
+        let entry = t.entry(name.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = match (entry, index) {
+            (toml::Value::Table(tt), None) => tt,
+            (toml::Value::Array(items), Some(i)) => {
+                let n = items.len();
+                match items.get_mut(i) {
+                    Some(toml::Value::Table(tt)) => tt,
+                    _ => return Err(format!("`{name}` has {n} entries (indices 0..{n}); there is no `{p}`")),
+                }
+            }
+            (_, Some(_)) => return Err(format!("`{name}` is not a list of tables (`[[{name}]]`)")),
             _ => return Err(format!("`{p}` is not a table, so it has no keys to set")),
         };
+    }
+    if split_index(last)?.1.is_some() {
+        return Err(format!("`{last}`: set a key inside the entry, e.g. `{last}.force=1`"));
     }
     t.insert(last.clone(), value);
     Ok(())

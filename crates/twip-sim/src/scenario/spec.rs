@@ -22,6 +22,16 @@ pub struct ScenarioSpec {
     pub reference: ReferenceSpec,
     /// The controller (a table with `kind` and that kind's keys).
     pub controller: Option<toml::Table>,
+    /// `[friction]`.
+    pub friction: Option<FrictionSpec>,
+    /// `[[disturbance]]` entries.
+    pub disturbance: Vec<DisturbanceSpec>,
+    /// `[actuator]`.
+    pub actuator: Option<ActuatorSpec>,
+    /// `[sensors]`.
+    pub sensors: Option<SensorsSpec>,
+    /// `[[event]]` entries.
+    pub event: Vec<EventSpec>,
 }
 
 /// `[plant]` (and `[controller.nominal]`): the seven physical parameters.
@@ -234,4 +244,156 @@ pub struct FuzzyOnlySpec {
     pub fuzzy: Option<FuzzySpec>,
     /// The controller's belief of the plant (unused by this kind; accepted for comparisons).
     pub nominal: Option<ParamsSpec>,
+}
+
+/// `[friction]`: viscous and Coulomb friction at the wheel–ground contact and in the motor bearing.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrictionSpec {
+    /// Viscous rolling friction on the wheel axle \[N·s/m\].
+    pub wheel_viscous: Option<f64>,
+    /// Coulomb rolling friction \[N\].
+    pub wheel_coulomb: Option<f64>,
+    /// Viscous friction of the motor bearing on the body–wheel relative rate \[N·m·s/rad\].
+    pub bearing_viscous: Option<f64>,
+    /// Coulomb friction of the motor bearing \[N·m\].
+    pub bearing_coulomb: Option<f64>,
+    /// Width of the smooth Coulomb regularization `tanh(v / width)` (m/s at the wheel, rad/s in the bearing).
+    pub smoothing: Option<f64>,
+}
+
+/// One `[[disturbance]]` entry.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceSpec {
+    /// A horizontal force on the body at a height above the axle, for a while.
+    Push {
+        /// Force \[N\] (positive toward +x).
+        force: f64,
+        /// Height above the axle \[m\] (default: the plant's com_distance).
+        height: Option<f64>,
+        /// Start time \[s\].
+        start: f64,
+        /// Duration \[s\].
+        duration: f64,
+    },
+    /// Wind: a mean force plus first-order-filtered Gaussian gusts, on the body at a height.
+    Wind {
+        /// Mean force \[N\].
+        #[serde(default)]
+        mean: f64,
+        /// Standard deviation of the gust force \[N\].
+        #[serde(default)]
+        gust_std: f64,
+        /// Correlation time of the gusts \[s\].
+        gust_time_constant: Option<f64>,
+        /// Height above the axle \[m\] (default: com_distance).
+        height: Option<f64>,
+    },
+    /// A torque added to the motor torque: a step, a pulse or a sine.
+    Torque {
+        /// `"step"`, `"pulse"` or `"sine"`.
+        shape: String,
+        /// Step/pulse value \[N·m\].
+        value: Option<f64>,
+        /// Sine amplitude \[N·m\].
+        amplitude: Option<f64>,
+        /// Sine angular frequency \[rad/s\].
+        omega: Option<f64>,
+        /// Sine phase \[rad\].
+        phase: Option<f64>,
+        /// Start time \[s\].
+        start: Option<f64>,
+        /// Pulse duration \[s\].
+        duration: Option<f64>,
+    },
+    /// Ground inclination (positive: uphill toward +x).
+    Slope {
+        /// Inclination \[rad\], |angle| < pi/4.
+        angle: f64,
+    },
+}
+
+/// `[actuator]`: what stands between the controller's torque and the wheel.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorSpec {
+    /// Largest |torque| \[N·m\].
+    pub torque_limit: Option<f64>,
+    /// Largest torque change per second \[N·m/s\].
+    pub rate_limit: Option<f64>,
+    /// Wheel encoder counts per revolution (quantizes the measured wheel position).
+    pub encoder_counts: Option<f64>,
+    /// A DC motor with a voltage-mode driver.
+    pub motor: Option<MotorSpec>,
+}
+
+/// `[actuator.motor]`: quasi-static DC motor (no inductance).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotorSpec {
+    /// Winding resistance \[Ω\].
+    pub resistance: Option<f64>,
+    /// Torque constant = back-EMF constant \[N·m/A\] = \[V·s/rad\].
+    pub torque_constant: Option<f64>,
+    /// Gear ratio (motor turns per wheel turn).
+    pub gear_ratio: Option<f64>,
+    /// Supply voltage \[V\].
+    pub supply_voltage: Option<f64>,
+    /// `"current"` (default: back-EMF compensated torque control) or `"voltage"`.
+    pub driver: Option<String>,
+}
+
+/// Per-channel values `{ x, theta, x_dot, theta_dot }`.
+#[derive(Debug, Default, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ChannelSpec {
+    /// \[m\]
+    pub x: Option<f64>,
+    /// \[rad\]
+    pub theta: Option<f64>,
+    /// \[m/s\]
+    pub x_dot: Option<f64>,
+    /// \[rad/s\]
+    pub theta_dot: Option<f64>,
+}
+
+/// `[sensors]`.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorsSpec {
+    /// Standard deviation of additive Gaussian noise per channel.
+    pub noise: Option<ChannelSpec>,
+    /// Constant bias per channel.
+    pub bias: Option<ChannelSpec>,
+    /// Measurement-to-actuation delay in control samples.
+    pub delay: Option<i64>,
+    /// Tilt from a gyro and an accelerometer through a complementary filter.
+    pub imu: Option<ImuSpec>,
+}
+
+/// `[sensors.imu]`.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImuSpec {
+    /// Gyro noise standard deviation \[rad/s\].
+    pub gyro_noise: Option<f64>,
+    /// Gyro bias \[rad/s\].
+    pub gyro_bias: Option<f64>,
+    /// Accelerometer noise standard deviation per axis \[m/s²\].
+    pub accel_noise: Option<f64>,
+    /// IMU distance from the axle along the body \[m\].
+    pub height: Option<f64>,
+    /// Complementary-filter time constant \[s\].
+    pub filter_time_constant: Option<f64>,
+}
+
+/// One `[[event]]`: a change of plant parameters at a time (e.g. a rider steps on).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// When \[s\].
+    pub time: f64,
+    /// New values of `[plant]` parameters.
+    pub plant: ParamsSpec,
 }

@@ -30,7 +30,7 @@ pub const CONTROLLER_KINDS: &[&str] =
 /// The controller used when `[controller]` is absent or has no `kind`: the paper's cascade.
 pub const DEFAULT_CONTROLLER: &str = "adaptive_robust_fuzzy";
 
-pub(super) struct Context<'a> {
+pub(crate) struct Context<'a> {
     pub origin: &'a str,
     pub text: &'a str,
     pub overrides: &'a [String],
@@ -39,7 +39,7 @@ pub(super) struct Context<'a> {
 
 impl Context<'_> {
     /// An error about `key`, located in the file or attributed to the `--set` that supplied it.
-    pub fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+    pub(crate) fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
         let mut e = ScenarioError::at_key(self.origin, key, message);
         let from_set = self.overrides.iter().rev().find(|o| {
             let k = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
@@ -52,12 +52,12 @@ impl Context<'_> {
         e
     }
 
-    fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
         let v = v.unwrap_or(default);
         if v.is_finite() { Ok(v) } else { Err(self.err(key, format!("must be a finite number (got {v})"))) }
     }
 
-    fn nonnegative(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn nonnegative(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
         let v = self.finite(key, v, default)?;
         if v >= 0.0 {
             Ok(v)
@@ -66,7 +66,7 @@ impl Context<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
         let v = self.finite(key, v, default)?;
         if v > 0.0 {
             Ok(v)
@@ -75,7 +75,7 @@ impl Context<'_> {
         }
     }
 
-    fn choice<'s>(
+    pub(crate) fn choice<'s>(
         &self,
         key: &str,
         v: Option<&'s str>,
@@ -96,7 +96,7 @@ fn quoted(items: &[&str]) -> String {
 }
 
 /// Validates physical parameters under `section` (`plant` or `controller.nominal`).
-pub(super) fn params(ctx: &Context<'_>, section: &str, p: &ParamsSpec) -> Result<Params<f64>, ScenarioError> {
+pub(crate) fn params(ctx: &Context<'_>, section: &str, p: &ParamsSpec) -> Result<Params<f64>, ScenarioError> {
     let d = Params::<f64>::paper();
     let k = |f: &str| format!("{section}.{f}");
     Ok(Params {
@@ -195,6 +195,19 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
         duration: ctx.positive("reference.duration", r.duration, 8.0)?,
     };
 
+    let effects = super::effects::effects(
+        ctx,
+        spec.friction.as_ref(),
+        &spec.disturbance,
+        spec.actuator.as_ref(),
+        spec.sensors.as_ref(),
+        &spec.event,
+        &params,
+    )?;
+    if actuation == Actuation::FullyActuated && (!effects.actuator.is_ideal() || !effects.sensors.is_ideal())
+    {
+        return Err(ctx.err("plant.actuation", "the fully actuated twin takes no [actuator] or [sensors]"));
+    }
     let controller = controller(ctx, spec.controller.unwrap_or_default(), actuation)?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
@@ -213,6 +226,7 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
         sim,
         reference,
         controller,
+        effects,
         seed,
         noise_stream: 0,
     })

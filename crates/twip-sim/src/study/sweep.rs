@@ -1,0 +1,645 @@
+//! The Monte Carlo sweep runner: draws each run's values, runs it, and tabulates the results.
+//!
+//! ```
+//! use twip_sim::study::{Shard, Sweep, SweepSpec};
+//! let spec = SweepSpec {
+//!     text: "[simulation]\nduration = 0.2\n".into(),
+//!     origin: "inline.toml".into(),
+//!     overrides: vec![],
+//!     vary: vec!["plant.body_mass=pct(30)".parse().unwrap()],
+//!     runs: 4,
+//!     seed: 1,
+//!     shard: Shard::WHOLE,
+//! };
+//! let sweep = Sweep::new(spec).unwrap();
+//! let rows = sweep.run(1, &|_done, _total| {}).unwrap();
+//! assert_eq!(rows.len(), 4);
+//! let csv = sweep.runs_csv(&rows);
+//! assert!(csv.starts_with("run,plant.body_mass,fell,fall_time,settling_time,"));
+//! ```
+
+use super::csv::{self, one_line};
+use super::dist::{Dist, Sampler, VarySpec, scenario_value};
+use super::stats::{MetricStats, Z_95, wilson_interval};
+use super::{Shard, VERSION, fnv1a64, guarded};
+use crate::metrics::Summary;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::simulate::run_scenario;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The metric columns of `runs.csv`, in order (the fields of [`Summary`] that describe a run).
+pub const METRIC_COLUMNS: [&str; 12] = [
+    "fell",
+    "fall_time",
+    "settling_time",
+    "overshoot",
+    "final_position_error",
+    "max_abs_theta",
+    "peak_abs_tau",
+    "rms_tau",
+    "control_energy",
+    "time_to_upright",
+    "duration",
+    "steps",
+];
+
+/// What counts as a successful run (also written into `summary.json`).
+pub const SUCCESS_DEFINITION: &str = "did not fall and settled: settling_time is present, i.e. the run \
+     ended inside the 1 cm band around the target (a run whose scenario is invalid or whose \
+     simulation failed is a failure)";
+
+/// The metrics of one run, flattened from [`Summary`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunMetrics {
+    /// `|theta|` exceeded the fall angle.
+    pub fell: bool,
+    /// Time of the fall [s].
+    pub fall_time: Option<f64>,
+    /// Last entry into the 1 cm band around the target, if the run ended inside it [s].
+    pub settling_time: Option<f64>,
+    /// Largest excursion past the target [m].
+    pub overshoot: f64,
+    /// `|x - target|` at the end [m].
+    pub final_position_error: f64,
+    /// Largest `|theta|` [rad].
+    pub max_abs_theta: f64,
+    /// Largest `|tau|` [N·m].
+    pub peak_abs_tau: f64,
+    /// RMS torque [N·m].
+    pub rms_tau: f64,
+    /// `∫ tau² dt` [N²·m²·s].
+    pub control_energy: f64,
+    /// First time `|theta| < 0.05 rad` [s].
+    pub time_to_upright: Option<f64>,
+    /// Simulated time covered [s].
+    pub duration: f64,
+    /// Integrator steps.
+    pub steps: u64,
+}
+
+impl From<&Summary> for RunMetrics {
+    fn from(s: &Summary) -> Self {
+        Self {
+            fell: s.fell,
+            fall_time: s.fall_time,
+            settling_time: s.settling_time,
+            overshoot: s.overshoot,
+            final_position_error: s.final_position_error,
+            max_abs_theta: s.max_abs_theta,
+            peak_abs_tau: s.peak_abs_tau,
+            rms_tau: s.rms_tau,
+            control_energy: s.control_energy,
+            time_to_upright: s.time_to_upright,
+            duration: s.duration,
+            steps: s.steps,
+        }
+    }
+}
+
+impl RunMetrics {
+    /// Success: did not fall and settled (see [`SUCCESS_DEFINITION`]).
+    #[must_use]
+    pub fn success(&self) -> bool {
+        !self.fell && self.settling_time.is_some()
+    }
+
+    /// The numeric metrics (every column of [`METRIC_COLUMNS`] but `fell`), `None` where absent.
+    #[must_use]
+    pub fn numeric(&self) -> [Option<f64>; 11] {
+        [
+            self.fall_time,
+            self.settling_time,
+            Some(self.overshoot),
+            Some(self.final_position_error),
+            Some(self.max_abs_theta),
+            Some(self.peak_abs_tau),
+            Some(self.rms_tau),
+            Some(self.control_energy),
+            self.time_to_upright,
+            Some(self.duration),
+            Some(self.steps as f64),
+        ]
+    }
+
+    fn cells(&self) -> Vec<String> {
+        let opt = |v: Option<f64>| v.map(super::exact).unwrap_or_default();
+        let mut out = vec![self.fell.to_string()];
+        out.extend(self.numeric()[..10].iter().map(|v| opt(*v)));
+        out.push(self.steps.to_string());
+        out
+    }
+
+    fn from_cells(cells: &[String]) -> Result<Self, String> {
+        let num = |j: usize| -> Result<Option<f64>, String> {
+            let c = cells[j].trim();
+            if c.is_empty() {
+                return Ok(None);
+            }
+            c.parse::<f64>().map(Some).map_err(|_| format!("{} `{c}` is not a number", METRIC_COLUMNS[j]))
+        };
+        let req = |j: usize| num(j)?.ok_or_else(|| format!("{} is empty", METRIC_COLUMNS[j]));
+        let fell = match cells[0].trim() {
+            "true" => true,
+            "false" => false,
+            other => return Err(format!("fell `{other}` is neither true nor false")),
+        };
+        Ok(Self {
+            fell,
+            fall_time: num(1)?,
+            settling_time: num(2)?,
+            overshoot: req(3)?,
+            final_position_error: req(4)?,
+            max_abs_theta: req(5)?,
+            peak_abs_tau: req(6)?,
+            rms_tau: req(7)?,
+            control_energy: req(8)?,
+            time_to_upright: num(9)?,
+            duration: req(10)?,
+            steps: cells[11].trim().parse().map_err(|_| format!("steps `{}` is not an integer", cells[11]))?,
+        })
+    }
+}
+
+/// One row of `runs.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// Run index (its random stream).
+    pub run: u64,
+    /// The varied values, in the order of the `--vary` arguments, exactly as passed to `--set`.
+    pub values: Vec<String>,
+    /// The metrics, or why the run could not be done (invalid scenario, failed simulation).
+    pub result: Result<RunMetrics, String>,
+}
+
+impl RunRow {
+    /// See [`SUCCESS_DEFINITION`].
+    #[must_use]
+    pub fn success(&self) -> bool {
+        self.result.as_ref().is_ok_and(RunMetrics::success)
+    }
+}
+
+/// What a sweep runs: the inputs that determine its results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// The scenario file's text.
+    pub text: String,
+    /// Where it came from (names it in errors).
+    pub origin: String,
+    /// Base `--set` overrides, applied to every run before the varied values.
+    pub overrides: Vec<String>,
+    /// The varied keys.
+    pub vary: Vec<VarySpec>,
+    /// Runs in the whole sweep (all shards).
+    pub runs: u64,
+    /// Seed of the draws.
+    pub seed: u64,
+    /// Which part of the runs this process does.
+    pub shard: Shard,
+}
+
+/// A sweep whose inputs could not be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The scenario with the base overrides does not validate.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A `--vary` argument names a key or a value the scenario rejects, or repeats a key.
+    #[error("--vary `{arg}`: {reason}")]
+    Vary {
+        /// The argument.
+        arg: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Zero runs asked for.
+    #[error("--runs must be at least 1")]
+    NoRuns,
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads: {0}")]
+    Threads(String),
+}
+
+/// The settings that identify a sweep: every shard of one sweep has the same.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SweepSettings {
+    /// twip version.
+    pub twip_version: String,
+    /// The scenario's origin (path) as given.
+    pub scenario: String,
+    /// [`fnv1a64`] of the scenario file text.
+    pub scenario_hash: String,
+    /// Runs in the whole sweep.
+    pub runs: u64,
+    /// Seed.
+    pub seed: u64,
+    /// The `--vary` arguments, as given.
+    pub vary: Vec<String>,
+    /// The base `--set` overrides, as given.
+    pub overrides: Vec<String>,
+}
+
+/// `summary.json` of a sweep (or of one shard, or of merged shards).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSummary {
+    /// The command line that wrote this file.
+    pub command: String,
+    /// The sweep's identity.
+    #[serde(flatten)]
+    pub settings: SweepSettings,
+    /// The shard these rows are (absent for merged shards).
+    pub shard: Option<Shard>,
+    /// The shard directories merged into this summary (empty unless merged).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub merged_from: Vec<String>,
+    /// Run indices covered, `[start, end)`.
+    pub run_range: [u64; 2],
+    /// Rows (runs done).
+    pub rows: u64,
+    /// Successful runs.
+    pub successes: u64,
+    /// Runs that fell.
+    pub fell: u64,
+    /// Runs that neither fell nor settled.
+    pub not_settled: u64,
+    /// Runs whose scenario was invalid or whose simulation failed.
+    pub errors: u64,
+    /// What counts as a success.
+    pub success_definition: String,
+    /// `successes / rows` (null for no rows).
+    pub success_rate: Option<f64>,
+    /// 95 % Wilson score interval of the success rate (null for no rows).
+    pub success_interval_95: Option<[f64; 2]>,
+    /// How the interval is computed.
+    pub interval_method: String,
+    /// Statistics of each metric over the successful runs where it is present (null: no value);
+    /// percentiles by linear interpolation between order statistics (type 7).
+    pub metrics: BTreeMap<String, Option<MetricStats>>,
+}
+
+/// Computes `summary.json` from rows.
+#[must_use]
+pub fn summarize(
+    settings: &SweepSettings,
+    command: &str,
+    shard: Option<Shard>,
+    run_range: Range<u64>,
+    rows: &[RunRow],
+) -> SweepSummary {
+    let n = rows.len() as u64;
+    let ok: Vec<&RunMetrics> = rows.iter().filter_map(|r| r.result.as_ref().ok()).collect();
+    let successes: Vec<&RunMetrics> = ok.iter().copied().filter(|m| m.success()).collect();
+    let fell = ok.iter().filter(|m| m.fell).count() as u64;
+    let s = successes.len() as u64;
+    let mut metrics = BTreeMap::new();
+    for (j, name) in METRIC_COLUMNS[1..].iter().enumerate() {
+        let values: Vec<f64> = successes.iter().filter_map(|m| m.numeric()[j]).collect();
+        metrics.insert((*name).to_string(), MetricStats::of(&values));
+    }
+    SweepSummary {
+        command: command.to_string(),
+        settings: settings.clone(),
+        shard,
+        merged_from: Vec::new(),
+        run_range: [run_range.start, run_range.end],
+        rows: n,
+        successes: s,
+        fell,
+        not_settled: ok.len() as u64 - fell - s,
+        errors: n - ok.len() as u64,
+        success_definition: SUCCESS_DEFINITION.to_string(),
+        success_rate: (n > 0).then(|| s as f64 / n as f64),
+        success_interval_95: wilson_interval(s, n, Z_95),
+        interval_method: format!("Wilson score interval, z = {Z_95}"),
+        metrics,
+    }
+}
+
+/// The header of `runs.csv` for the varied `keys`.
+#[must_use]
+pub fn csv_header(keys: &[String]) -> Vec<String> {
+    let mut h = vec!["run".to_string()];
+    h.extend(keys.iter().cloned());
+    h.extend(METRIC_COLUMNS.iter().map(|c| (*c).to_string()));
+    h.push("success".into());
+    h.push("error".into());
+    h
+}
+
+/// `runs.csv`: a header, then one line per row in the order given (numbers exact, empty cells
+/// for absent values).
+#[must_use]
+pub fn runs_csv(keys: &[String], rows: &[RunRow]) -> String {
+    let mut out = csv::line(&csv_header(keys));
+    for r in rows {
+        let mut cells = vec![r.run.to_string()];
+        cells.extend(r.values.iter().cloned());
+        match &r.result {
+            Ok(m) => {
+                cells.extend(m.cells());
+                cells.push(m.success().to_string());
+                cells.push(String::new());
+            }
+            Err(e) => {
+                cells.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len()));
+                cells.push("false".into());
+                cells.push(one_line(e));
+            }
+        }
+        out.push_str(&csv::line(&cells));
+    }
+    out
+}
+
+/// Reads `runs.csv` back: the varied keys and the rows. Errors give the line.
+pub fn parse_runs_csv(text: &str) -> Result<(Vec<String>, Vec<RunRow>), String> {
+    let records = csv::parse(text).map_err(|(l, e)| format!("line {l}: {e}"))?;
+    let (header, body) = records.split_first().ok_or("the file is empty")?;
+    let fixed = METRIC_COLUMNS.len() + 2;
+    if header.len() < 1 + fixed || header[0] != "run" {
+        return Err("line 1: not the header of a sweep's runs.csv".into());
+    }
+    let keys = header[1..header.len() - fixed].to_vec();
+    if csv_header(&keys) != *header {
+        return Err("line 1: not the header of a sweep's runs.csv".into());
+    }
+    let mut rows = Vec::with_capacity(body.len());
+    for (j, rec) in body.iter().enumerate() {
+        let line = j + 2;
+        if rec.len() != header.len() {
+            return Err(format!("line {line}: {} cells, the header has {}", rec.len(), header.len()));
+        }
+        let run = rec[0].parse().map_err(|_| format!("line {line}: run `{}` is not an index", rec[0]))?;
+        let values = rec[1..=keys.len()].to_vec();
+        let m = &rec[1 + keys.len()..1 + keys.len() + METRIC_COLUMNS.len()];
+        let (success, error) = (&rec[rec.len() - 2], &rec[rec.len() - 1]);
+        let result = if error.is_empty() {
+            Ok(RunMetrics::from_cells(m).map_err(|e| format!("line {line}: {e}"))?)
+        } else {
+            Err(error.clone())
+        };
+        let row = RunRow { run, values, result };
+        if success != &row.success().to_string() {
+            return Err(format!("line {line}: success `{success}` disagrees with the metrics"));
+        }
+        rows.push(row);
+    }
+    Ok((keys, rows))
+}
+
+/// A sweep ready to run: the scenario validated and every `--vary` checked against it.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    spec: SweepSpec,
+    samplers: Vec<Sampler>,
+    keys: Vec<String>,
+}
+
+impl Sweep {
+    /// Validates the scenario with the base overrides, resolves `pct` against the scenario's own
+    /// values, and checks each varied key once with a representative value (its own value where
+    /// the scenario has one, else the middle of the range or the mean, and every element of a
+    /// list), so an unknown key or a value of the wrong type is reported before any run.
+    pub fn new(spec: SweepSpec) -> Result<Self, SweepError> {
+        if spec.runs == 0 {
+            return Err(SweepError::NoRuns);
+        }
+        let base = Scenario::from_toml_str(&spec.text, &spec.origin, &spec.overrides)?;
+        let mut samplers = Vec::new();
+        let mut probes = Vec::new();
+        for (j, v) in spec.vary.iter().enumerate() {
+            let bad = |reason: String| SweepError::Vary { arg: v.arg.clone(), reason };
+            if spec.vary[..j].iter().any(|w| w.key == v.key) {
+                return Err(bad(format!("`{}` is varied twice", v.key)));
+            }
+            let own = match (scenario_value(&base, &v.key), &v.dist) {
+                (Ok(own), _) => own,
+                (Err(_), Dist::List(_)) => None,
+                (Err(e), _) => return Err(bad(e)),
+            };
+            let s = Sampler::new(v, own).map_err(bad)?;
+            probes.push(s.probes(own));
+            samplers.push(s);
+        }
+        let with = |j: usize, value: &str| -> Vec<String> {
+            let mut o = spec.overrides.clone();
+            for (i, v) in spec.vary.iter().enumerate() {
+                o.push(format!("{}={}", v.key, if i == j { value } else { &probes[i][0] }));
+            }
+            o
+        };
+        for (j, v) in spec.vary.iter().enumerate() {
+            for value in &probes[j] {
+                Scenario::from_toml_str(&spec.text, &spec.origin, &with(j, value)).map_err(|e| {
+                    SweepError::Vary {
+                        arg: v.arg.clone(),
+                        reason: format!("the scenario does not accept `{}={value}`: {e}", v.key),
+                    }
+                })?;
+            }
+        }
+        let keys = spec.vary.iter().map(|v| v.key.clone()).collect();
+        Ok(Self { spec, samplers, keys })
+    }
+
+    /// The inputs.
+    #[must_use]
+    pub fn spec(&self) -> &SweepSpec {
+        &self.spec
+    }
+
+    /// The varied keys, in order (the value columns of `runs.csv`).
+    #[must_use]
+    pub fn keys(&self) -> &[String] {
+        &self.keys
+    }
+
+    /// The settings that identify this sweep (the same for every shard).
+    #[must_use]
+    pub fn settings(&self) -> SweepSettings {
+        let s = &self.spec;
+        SweepSettings {
+            twip_version: VERSION.to_string(),
+            scenario: s.origin.clone(),
+            scenario_hash: fnv1a64(s.text.as_bytes()),
+            runs: s.runs,
+            seed: s.seed,
+            vary: s.vary.iter().map(|v| v.arg.clone()).collect(),
+            overrides: s.overrides.clone(),
+        }
+    }
+
+    /// The run indices of this shard.
+    #[must_use]
+    pub fn range(&self) -> Range<u64> {
+        self.spec.shard.range(self.spec.runs)
+    }
+
+    /// The varied values of run `i`, from stream `i` of the seed, formatted as passed to `--set`.
+    #[must_use]
+    pub fn values(&self, i: u64) -> Vec<String> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
+        rng.set_stream(i);
+        self.samplers.iter().map(|s| s.draw(&mut rng, i)).collect()
+    }
+
+    /// The `--set` overrides of run `i`: the base ones, then `KEY=value` for each varied key.
+    #[must_use]
+    pub fn overrides(&self, i: u64) -> Vec<String> {
+        let mut o = self.spec.overrides.clone();
+        o.extend(self.keys.iter().zip(self.values(i)).map(|(k, v)| format!("{k}={v}")));
+        o
+    }
+
+    /// Runs run `i` (no recording). Its scenario has `noise_stream = i`.
+    #[must_use]
+    pub fn run_one(&self, i: u64) -> RunRow {
+        let values = self.values(i);
+        let mut overrides = self.spec.overrides.clone();
+        overrides.extend(self.keys.iter().zip(&values).map(|(k, v)| format!("{k}={v}")));
+        let result = guarded(|| {
+            let mut sc = Scenario::from_toml_str(&self.spec.text, &self.spec.origin, &overrides)
+                .map_err(|e| one_line(&e.to_string()))?;
+            sc.noise_stream = i;
+            let run = run_scenario(&sc, false)
+                .map_err(|e| one_line(&format!("the simulation could not be completed: {e}")))?;
+            Ok(RunMetrics::from(&run.summary))
+        });
+        RunRow { run: i, values, result }
+    }
+
+    /// Runs this shard's runs on a local pool of `threads` workers (0: one per core), in any
+    /// order, and returns the rows ordered by run index. `progress(done, total)` is called after
+    /// each run, from the worker threads.
+    pub fn run(
+        &self,
+        threads: usize,
+        progress: &(dyn Fn(u64, u64) + Sync),
+    ) -> Result<Vec<RunRow>, SweepError> {
+        let pool = super::pool(threads).map_err(|e| SweepError::Threads(e.to_string()))?;
+        let range = self.range();
+        let total = range.end - range.start;
+        let done = AtomicU64::new(0);
+        let (start, end) = (range.start as usize, range.end as usize);
+        Ok(pool.install(|| {
+            (start..end)
+                .into_par_iter()
+                .map(|i| {
+                    let row = self.run_one(i as u64);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                    row
+                })
+                .collect()
+        }))
+    }
+
+    /// `runs.csv` of `rows`.
+    #[must_use]
+    pub fn runs_csv(&self, rows: &[RunRow]) -> String {
+        runs_csv(&self.keys, rows)
+    }
+
+    /// `summary.json` of this shard's `rows`, written by `command`.
+    #[must_use]
+    pub fn summary(&self, command: &str, rows: &[RunRow]) -> SweepSummary {
+        summarize(&self.settings(), command, Some(self.spec.shard), self.range(), rows)
+    }
+}
+
+/// Runs a whole sweep (`spec.shard` of it) on `threads` workers with recording off, and returns
+/// the rows: the entry point for benchmarks.
+pub fn run_sweep(spec: SweepSpec, threads: usize) -> Result<Vec<RunRow>, SweepError> {
+    Sweep::new(spec)?.run(threads, &|_, _| {})
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(runs: u64, vary: &[&str], shard: Shard) -> SweepSpec {
+        SweepSpec {
+            text: "[simulation]\nduration = 0.3\n[reference]\nkind = \"hold\"\n".into(),
+            origin: "t.toml".into(),
+            overrides: vec!["initial.theta=0.02".into()],
+            vary: vary.iter().map(|v| v.parse().unwrap()).collect(),
+            runs,
+            seed: 5,
+            shard,
+        }
+    }
+
+    #[test]
+    fn rows_are_a_function_of_the_run_index_only() {
+        let vary = ["plant.body_mass=pct(30)", "initial.theta_dot=normal(0,0.1)", "plant.gravity=list(9.81,9.7)"];
+        let whole = Sweep::new(spec(6, &vary, Shard::WHOLE)).unwrap();
+        let rows1 = whole.run(1, &|_, _| {}).unwrap();
+        let rows2 = whole.run(2, &|_, _| {}).unwrap();
+        assert_eq!(whole.runs_csv(&rows1), whole.runs_csv(&rows2));
+        let mut parts = Vec::new();
+        for k in 0..4 {
+            let s = Sweep::new(spec(6, &vary, Shard { index: k, count: 4 })).unwrap();
+            parts.extend(s.run(2, &|_, _| {}).unwrap());
+        }
+        assert_eq!(parts, rows1);
+        assert_eq!(rows1.iter().map(|r| r.values[2].as_str()).collect::<Vec<_>>(), [
+            "9.81", "9.7", "9.81", "9.7", "9.81", "9.7"
+        ]);
+        // Different runs draw different values; pct stays within ±30 % of the paper's mass.
+        let m: Vec<f64> = rows1.iter().map(|r| r.values[0].parse().unwrap()).collect();
+        assert!(m.windows(2).all(|w| w[0] != w[1]));
+        let paper = twip_core::Params::<f64>::paper().body_mass;
+        assert!(m.iter().all(|v| (v / paper - 1.0).abs() <= 0.3));
+        assert!(rows1.iter().all(RunRow::success), "{rows1:?}");
+    }
+
+    #[test]
+    fn the_csv_round_trips_and_failures_are_rows() {
+        // Masses drawn around 0 are often invalid: those runs are failure rows, not an abort.
+        let s = Sweep::new(spec(8, &["plant.body_mass=uniform(-0.5,0.5)"], Shard::WHOLE)).unwrap();
+        let progress = AtomicU64::new(0);
+        let rows = s
+            .run(2, &|done, total| {
+                assert!(done <= total && total == 8);
+                progress.fetch_max(done, Ordering::Relaxed);
+            })
+            .unwrap();
+        assert_eq!(progress.load(Ordering::Relaxed), 8);
+        let bad = rows.iter().filter(|r| r.result.is_err()).count();
+        assert!(bad > 0 && bad < 8, "{bad}");
+        assert!(rows.iter().filter_map(|r| r.result.as_ref().err()).all(|e| e.contains("plant.body_mass")));
+        let text = s.runs_csv(&rows);
+        assert_eq!(text.lines().count(), 9);
+        let (keys, back) = parse_runs_csv(&text).unwrap();
+        assert_eq!(keys, ["plant.body_mass"]);
+        assert_eq!(back, rows);
+        let sum = s.summary("cmd", &rows);
+        assert_eq!((sum.rows, sum.errors), (8, bad as u64));
+        assert_eq!(sum.successes + sum.fell + sum.not_settled + sum.errors, 8);
+        let json = serde_json::to_string(&sum).unwrap();
+        let again: SweepSummary = serde_json::from_str(&json).unwrap();
+        assert_eq!(again, sum);
+    }
+
+    #[test]
+    fn bad_vary_keys_are_refused_before_any_run() {
+        let err = |v: &[&str]| Sweep::new(spec(2, v, Shard::WHOLE)).unwrap_err().to_string();
+        let e = err(&["plant.body_mas=uniform(0.5,1)"]);
+        assert!(e.starts_with("--vary `plant.body_mas=uniform(0.5,1)`") && e.contains("unknown field"), "{e}");
+        let e = err(&["plant.body_mas=pct(10)"]);
+        assert!(e.contains("no"), "{e}");
+        let e = err(&["initial.theta=pct(10)", "initial.theta=pct(20)"]);
+        assert!(e.contains("varied twice"), "{e}");
+        let e = err(&["controller.kind=pct(10)"]);
+        assert!(e.contains("not a number"), "{e}");
+        let e = err(&["controller.kind=list(fuzzy,fuzy)"]);
+        assert!(e.contains("controller.kind=fuzy"), "{e}");
+        assert!(matches!(Sweep::new(spec(0, &[], Shard::WHOLE)), Err(SweepError::NoRuns)));
+    }
+}
