@@ -188,9 +188,9 @@ pub fn dopri5_advance<T: Real, S: System<T>>(
         // RMS of the scaled error over the 4 components (Hairer's norm).
         let (e, y0, y1) = (err.to_array(), s.to_array(), y5.to_array());
         let mut acc = T::zero();
-        for i in 0..4 {
-            let sc = cfg.atol + cfg.rtol * y0[i].abs().max(y1[i].abs());
-            let q = e[i] / sc;
+        for ((ei, a), b) in e.iter().zip(y0).zip(y1) {
+            let sc = cfg.atol + cfg.rtol * a.abs().max(b.abs());
+            let q = *ei / sc;
             acc = acc + q * q;
         }
         let en = (acc / c(4.0)).sqrt();

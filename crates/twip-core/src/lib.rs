@@ -19,6 +19,19 @@
 //! assert!(d.x_dot > 0.0 && d.theta_dot < 0.0);
 //! ```
 #![no_std]
+// The control path must not panic on a robot: no unwrap, no panicking indexing, no panic!.
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing,
+        clippy::unreachable,
+        clippy::todo,
+        clippy::unimplemented
+    )
+)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(feature = "std")]

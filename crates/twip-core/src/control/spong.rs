@@ -162,9 +162,10 @@ pub fn spong_law<T: Real>(
     let q_ddot_r = [sp.x_ddot - l0 * q_tilde_dot[0], -l1 * q_tilde_dot[1]];
     let sigma = [q_tilde_dot[0] + l0 * q_tilde[0], q_tilde_dot[1] + l1 * q_tilde[1]];
     let y = Model::regressor(s.theta, s.theta_dot, q_dot_r, q_ddot_r);
+    let [y0, y1] = y;
     let mut w = [T::zero(); 4];
-    for (j, wj) in w.iter_mut().enumerate() {
-        *wj = y[0][j] * sigma[0] + y[1][j] * sigma[1];
+    for ((wj, a), b) in w.iter_mut().zip(y0).zip(y1) {
+        *wj = a * sigma[0] + b * sigma[1];
     }
     let w_norm = w.iter().fold(T::zero(), |a, &v| a + v * v).sqrt();
     let u = robust_term(&w, rho, gains.eps);
