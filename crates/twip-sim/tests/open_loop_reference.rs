@@ -12,8 +12,13 @@ fn root() -> PathBuf {
 }
 
 fn check(name: &str) {
-    let sc = Scenario::from_file(&root().join(format!("scenarios/{name}.toml")), &[]).unwrap();
-    assert_eq!(sc.sim.dt, 1e-3);
+    check_with(name, &[], 1e-6);
+}
+
+fn check_with(name: &str, set: &[&str], tol: f64) -> f64 {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::from_file(&root().join(format!("scenarios/{name}.toml")), &set).unwrap();
+    assert_eq!(sc.sim.control_period, 1e-3);
     let run = run_scenario(&sc, true).unwrap();
     assert!(!run.summary.fell, "{name} fell");
     let tr = run.trajectory.unwrap();
@@ -32,8 +37,9 @@ fn check(name: &str) {
         n += 1;
     }
     assert!(n >= 41, "{name}: only {n} reference rows");
-    assert!(worst < 1e-6, "{name}: worst state error {worst:e} >= 1e-6");
-    eprintln!("{name}: worst state error against scipy DOP853: {worst:.3e}");
+    assert!(worst < tol, "{name} {set:?}: worst state error {worst:e} >= {tol:e}");
+    eprintln!("{name} {set:?}: worst state error against scipy DOP853: {worst:.3e}");
+    worst
 }
 
 #[test]
@@ -49,4 +55,20 @@ fn constant_torque_matches_scipy() {
 #[test]
 fn file_torque_matches_scipy() {
     check("open-loop-file");
+}
+
+#[test]
+fn adaptive_dopri5_matches_scipy() {
+    // Dormand-Prince 5(4) at rtol 1e-9 covering each 1 ms control period adaptively.
+    check_with("open-loop-sine", &["simulation.integrator=dopri5"], 1e-7);
+    check_with("open-loop-constant", &["simulation.integrator=dopri5"], 1e-7);
+}
+
+#[test]
+fn semi_implicit_euler_converges_at_first_order() {
+    // Against the same reference, halving the step must halve the error (order 1).
+    let e1 = check_with("open-loop-sine", &["simulation.integrator=euler", "simulation.dt=0.0002"], 1.0);
+    let e2 = check_with("open-loop-sine", &["simulation.integrator=euler", "simulation.dt=0.0001"], 1.0);
+    let order = (e1 / e2).log2();
+    assert!((order - 1.0).abs() < 0.15, "observed order {order}");
 }
