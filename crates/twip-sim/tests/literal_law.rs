@@ -83,3 +83,48 @@ fn twin_lambda_50_at_1_khz_is_beyond_the_sampling_limit() {
     let s = run_scenario(&sc, false).unwrap().summary;
     assert!(s.fell || s.settling_time.is_none(), "{s:?}");
 }
+
+/// The literal projection's closed loop, linearized at the upright (central differences of the
+/// plant under the controller), has an unstable real pole. Expected values from
+/// `tools/analysis/literal_law_poles.py` (numpy, written independently): +5.4116 rad/s for
+/// Λ = K = 20 and +5.2746 for 50.
+#[test]
+fn literal_projection_has_an_unstable_real_pole() {
+    use twip_core::Controller;
+    use twip_core::control::literal::{Mode, RobustConfig, RobustController};
+    use twip_core::control::spong::RobustGains;
+    use twip_core::fuzzy::FuzzyBalance;
+    use twip_core::{Model, Params, Setpoint, State};
+    for (g, expected) in [(20.0, 5.4116), (50.0, 5.2746)] {
+        let cfg = RobustConfig {
+            gains: RobustGains::diag(g),
+            adapt: None,
+            slotine_li: None,
+            mode: Mode::Projection,
+        };
+        let model = Model::try_new(Params::<f64>::paper()).unwrap();
+        let f = |s: [f64; 4]| {
+            let mut c = RobustController::try_new(cfg, Params::paper(), FuzzyBalance::paper()).unwrap();
+            let st = State::from_array(s);
+            let tau = c.control(0.0, 1e-3, &st, &Setpoint::default());
+            model.derivative(&st, tau).to_array()
+        };
+        let h = 1e-7;
+        let mut j = [[0.0; 4]; 4];
+        for col in 0..4 {
+            let mut p = [0.0; 4];
+            p[col] = h;
+            let mut m = [0.0; 4];
+            m[col] = -h;
+            let (fp, fm) = (f(p), f(m));
+            for row in 0..4 {
+                j[row][col] = (fp[row] - fm[row]) / (2.0 * h);
+            }
+        }
+        let eig = twip_core::design::eigenvalues(&j).unwrap();
+        let unstable: Vec<_> = eig.iter().filter(|e| e.0 > 0.0).collect();
+        assert_eq!(unstable.len(), 1, "{eig:?}");
+        assert!(unstable[0].1.abs() < 1e-9 && (unstable[0].0 - expected).abs() < 1e-3, "{eig:?}");
+        eprintln!("literal projection, Lambda = K = {g}: unstable pole {:.4} rad/s", unstable[0].0);
+    }
+}
