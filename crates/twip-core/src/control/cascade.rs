@@ -273,10 +273,13 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         let force = y_ddot_r * (pi1 + u) - self.k * sigma;
         let (p1, p2, p4) = (self.pi.pi1(), self.pi.pi2(), self.pi.pi4());
         let v = (force / p1) * (self.r * p1 + p2 * s.theta.cos()) / p4;
+        // A non-finite measurement must not command a full lean: hold the upright instead.
+        let v = if v.is_finite() { v } else { T::zero() };
         let theta_ref = clamp(v, -self.sin_max, self.sin_max).asin();
         let fz = self.fuzzy.evaluate(s.theta - theta_ref, s.theta_dot);
         if let Some(a) = &self.config.adapt
             && !adaptive_parameters
+            && w.is_finite()
         {
             self.rho_hat = a.step(self.rho_hat, w.abs(), dt);
         }
@@ -330,6 +333,16 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nan_position_holds_the_upright_and_the_bound() {
+        let mut c = AdaptiveRobustFuzzy::try_new(CascadeConfig::paper(20.0, 20.0), Params::paper()).unwrap();
+        let s = State::new(f64::NAN, 0.0, f64::NAN, 0.0);
+        let tau = c.control(0.0, 1e-3, &s, &Setpoint::default());
+        assert!(tau.is_finite());
+        assert_eq!(c.theta_ref(), 0.0);
+        assert_eq!(c.rho_hat(), 0.3);
+    }
 
     #[test]
     fn balance_offset_of_the_paper_robot() {

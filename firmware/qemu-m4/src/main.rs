@@ -1,0 +1,346 @@
+//! twip on a Cortex-M4F: the paper's adaptive-robust + fuzzy cascade balancing and driving an f32
+//! model of the robot, the whole closed loop on the target (QEMU `mps2-an386`).
+//!
+//! - Controller: `AdaptiveRobustFuzzy<f32>` with `CascadeConfig::paper(20, 20)`, nominal
+//!   parameters `Params::paper()`, sampled every `DT` = 1 ms.
+//! - Plant: `Model<f32>` with the same (true = nominal) parameters, integrated by the core's
+//!   `rk4_step` with one step of `DT` per sample, the torque held in between (zero-order hold),
+//!   exactly as `twip_sim::simulate` does on the host in f64.
+//! - Task: `Reference::paper()` (minimum jerk 0 → 10 m in 8 s), from rest, for `STEPS` samples.
+//!
+//! Output over semihosting (QEMU's stdout), in this order:
+//! 1. `t,x,theta,x_dot,theta_dot,tau` and one CSV row every `PRINT_EVERY` samples (10 ms),
+//!    including t = 0 and the last sample;
+//! 2. `calibration,...` lines describing the instruction counter (see `icount`);
+//! 3. `instructions,<what>,<min>,<median>,<max>,<samples>`: instructions per call, measured at
+//!    every `MEASURE_EVERY`-th sample along the closed-loop trajectory. The other controllers of
+//!    the core run in shadow: they see the same measured states every sample, their torques are
+//!    discarded (alone, the literal law falls and the fuzzy loop does not track position);
+//! 4. `stack_bytes,<controller>,<bytes>`: peak stack of one `control` call;
+//! 5. `state_bytes,<controller>,<bytes>`: the size of the controller value (settings and state);
+//! 6. `done,<samples>,<final x>`.
+//!
+//! Exit code 0 on success; non-zero on a fall, a non-finite value, a rejected setting or a
+//! failed calibration (the reason is printed as `error: ...`).
+#![no_std]
+#![no_main]
+
+mod icount;
+
+use core::fmt;
+use core::hint::black_box;
+use cortex_m_rt::{ExceptionFrame, entry, exception};
+use cortex_m_semihosting::{debug, hprintln};
+use panic_semihosting as _;
+use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
+use twip_core::control::literal::{Mode, RobustConfig, RobustController};
+use twip_core::control::spong::RobustGains;
+use twip_core::fuzzy::FuzzyBalance;
+use twip_core::integrate::rk4_step;
+use twip_core::{Controller, Model, ParamError, Params, Real, Reference, Setpoint, State};
+
+use icount::Counter;
+
+/// Control period and integrator step [s].
+const DT: f32 = 1e-3;
+/// Samples after the initial one: 10 s of simulated time (the whole 8 s move and 2 s at the target).
+const STEPS: u32 = 10_000;
+/// A CSV row every 10 samples (10 ms).
+const PRINT_EVERY: u32 = 10;
+/// Instruction counts at every 10th sample: 1000 samples spread over the whole run.
+const MEASURE_EVERY: u32 = 10;
+const SAMPLES: usize = (STEPS / MEASURE_EVERY) as usize;
+/// The run counts as a fall past this tilt [rad] (the simulator's default `fall_angle`).
+const FALL_ANGLE: f32 = core::f32::consts::FRAC_PI_2;
+/// The sample whose `control` calls are measured for stack use (mid-move).
+const STACK_SAMPLE: u32 = 4000;
+
+/// Why the run failed.
+enum Failure {
+    Config(&'static str, ParamError),
+    Calibration(icount::NotInstructionCounted),
+    NonFiniteTorque { k: u32 },
+    NonFiniteState { k: u32 },
+    Fall { k: u32, theta: f32 },
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Config(what, e) => write!(f, "{what}: {e}"),
+            Self::Calibration(c) => write!(
+                f,
+                "SysTick does not count instructions ({} instructions took {} ticks); run under `-icount shift=0`",
+                c.instructions, c.ticks
+            ),
+            Self::NonFiniteTorque { k } => write!(f, "non-finite torque at sample {k}"),
+            Self::NonFiniteState { k } => write!(f, "non-finite state after sample {k}"),
+            Self::Fall { k, theta } => write!(f, "fall after sample {k}: theta = {theta} rad"),
+        }
+    }
+}
+
+/// Per-call instruction counts of one piece of work.
+struct Samples {
+    name: &'static str,
+    values: [u32; SAMPLES],
+    len: usize,
+}
+
+impl Samples {
+    const fn new(name: &'static str) -> Self {
+        Self { name, values: [0; SAMPLES], len: 0 }
+    }
+
+    fn push(&mut self, v: u32) {
+        if let Some(slot) = self.values.get_mut(self.len) {
+            *slot = v;
+            self.len += 1;
+        }
+    }
+
+    /// Prints `instructions,<name>,<min>,<median>,<max>,<samples>`.
+    fn report(&mut self) {
+        let v = &mut self.values[..self.len];
+        v.sort_unstable();
+        let (min, med, max) = match v {
+            [] => (0, 0, 0),
+            _ => (v[0], v[v.len() / 2], v[v.len() - 1]),
+        };
+        hprintln!("instructions,{},{},{},{},{}", self.name, min, med, max, v.len());
+    }
+}
+
+/// Instructions of one `control` call on a copy of `c` (the copy itself is subtracted).
+fn control_cost<C: Controller<f32> + Clone>(
+    ic: &Counter,
+    c: &C,
+    t: f32,
+    s: &State<f32>,
+    sp: &Setpoint<f32>,
+) -> u32 {
+    ic.instructions(
+        || {
+            let mut w = c.clone();
+            let w = black_box(&mut w);
+            black_box(w.control(black_box(t), black_box(DT), black_box(s), black_box(sp)));
+        },
+        || {
+            let mut w = c.clone();
+            black_box(&mut w);
+            black_box((black_box(t), black_box(DT), black_box(s), black_box(sp)));
+        },
+    )
+}
+
+/// Instructions of one call of the scalar function `f` (through the core's [`Real`]) at `x`.
+fn scalar_cost<F: Fn(f32) -> f32>(ic: &Counter, f: F, x: f32) -> u32 {
+    ic.instructions(
+        || {
+            black_box(f(black_box(x)));
+        },
+        || {
+            black_box(black_box(x));
+        },
+    )
+}
+
+fn sin_cos<T: Real>(x: T) -> T {
+    let (s, c) = x.sin_cos();
+    s + c
+}
+
+fn asin<T: Real>(x: T) -> T {
+    x.asin()
+}
+
+fn sqrt<T: Real>(x: T) -> T {
+    x.sqrt()
+}
+
+fn min<T: Real>(x: T) -> T {
+    x.min(T::one())
+}
+
+/// One `control` call, out of line so that its frame lies below the caller's (stack painting).
+#[inline(never)]
+fn call_control<C: Controller<f32>>(c: &mut C, t: f32, s: &State<f32>, sp: &Setpoint<f32>) -> f32 {
+    c.control(t, DT, s, sp)
+}
+
+/// Peak stack bytes of one `control` call on a copy of `c`.
+fn control_stack<C: Controller<f32> + Clone>(c: &C, t: f32, s: &State<f32>, sp: &Setpoint<f32>) -> u32 {
+    let mut w = c.clone();
+    icount::stack_bytes(|| {
+        black_box(call_control(&mut w, t, s, sp));
+    })
+    .unwrap_or(u32::MAX)
+}
+
+#[entry]
+fn main() -> ! {
+    match run() {
+        Ok(()) => debug::exit(debug::EXIT_SUCCESS),
+        Err(why) => {
+            hprintln!("error: {}", why);
+            debug::exit(debug::EXIT_FAILURE);
+        }
+    }
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+fn run() -> Result<(), Failure> {
+    // Only this function takes the peripherals, once.
+    let Some(mut p) = cortex_m::Peripherals::take() else { unreachable!() };
+    let dwt_counts = icount::dwt_cyccnt_counts(&mut p.DCB, &mut p.DWT);
+    let ic = Counter::calibrate(p.SYST).map_err(Failure::Calibration)?;
+
+    let nominal = Params::<f32>::paper();
+    let mut cascade = AdaptiveRobustFuzzy::try_new(CascadeConfig::paper(20.0, 20.0), nominal)
+        .map_err(|e| Failure::Config("cascade", e))?;
+    let robust = |mode| {
+        let config = RobustConfig { gains: RobustGains::diag(20.0), adapt: None, slotine_li: None, mode };
+        RobustController::try_new(config, nominal, FuzzyBalance::paper())
+            .map_err(|e| Failure::Config("robust", e))
+    };
+    let mut projection = robust(Mode::Projection)?;
+    let mut plus_fuzzy = robust(Mode::PlusFuzzy)?;
+    let mut fuzzy = FuzzyBalance::<f32>::paper();
+    let plant = Model::try_new(Params::<f32>::paper()).map_err(|e| Failure::Config("plant", e))?;
+    let reference = Reference::<f32>::paper();
+
+    let mut n_cascade = Samples::new("adaptive_robust_fuzzy");
+    let mut n_projection = Samples::new("robust_projection");
+    let mut n_plus_fuzzy = Samples::new("robust_plus_fuzzy");
+    let mut n_fuzzy = Samples::new("fuzzy_balance");
+    let mut n_reference = Samples::new("reference_min_jerk");
+    let mut n_rk4 = Samples::new("plant_rk4_step");
+    let mut n_sincos = Samples::new("real_sin_cos(theta)");
+    let mut n_asin = Samples::new("real_asin(theta)");
+    let mut n_sqrt = Samples::new("real_sqrt(1+theta)");
+    let mut n_min = Samples::new("real_min(theta;1)");
+    let mut stack = [0u32; 4];
+
+    hprintln!("t,x,theta,x_dot,theta_dot,tau");
+    let mut s = State::<f32>::upright();
+    for k in 0..=STEPS {
+        let t = k as f32 * DT;
+        let sp = reference.at(t);
+        let measure = k % MEASURE_EVERY == 0 && k < STEPS;
+        if measure {
+            n_cascade.push(control_cost(&ic, &cascade, t, &s, &sp));
+            n_projection.push(control_cost(&ic, &projection, t, &s, &sp));
+            n_plus_fuzzy.push(control_cost(&ic, &plus_fuzzy, t, &s, &sp));
+            n_fuzzy.push(control_cost(&ic, &fuzzy, t, &s, &sp));
+            n_reference.push(ic.instructions(
+                || {
+                    black_box(reference.at(black_box(t)));
+                },
+                || {
+                    black_box(black_box(t));
+                },
+            ));
+            n_sincos.push(scalar_cost(&ic, sin_cos, s.theta));
+            n_asin.push(scalar_cost(&ic, asin, s.theta));
+            n_sqrt.push(scalar_cost(&ic, sqrt, 1.0 + s.theta));
+            n_min.push(scalar_cost(&ic, min, s.theta));
+        }
+        if k == STACK_SAMPLE {
+            stack = [
+                control_stack(&cascade, t, &s, &sp),
+                control_stack(&projection, t, &s, &sp),
+                control_stack(&plus_fuzzy, t, &s, &sp),
+                control_stack(&fuzzy, t, &s, &sp),
+            ];
+        }
+        let tau = cascade.control(t, DT, &s, &sp);
+        // The shadows: same measurements, torques discarded.
+        black_box(projection.control(t, DT, &s, &sp));
+        black_box(plus_fuzzy.control(t, DT, &s, &sp));
+        black_box(fuzzy.control(t, DT, &s, &sp));
+        if !tau.is_finite() {
+            return Err(Failure::NonFiniteTorque { k });
+        }
+        if k % PRINT_EVERY == 0 {
+            hprintln!("{}.{:03},{},{},{},{},{}", k / 1000, k % 1000, s.x, s.theta, s.x_dot, s.theta_dot, tau);
+        }
+        if k == STEPS {
+            break;
+        }
+        // Zero-order hold: the torque is constant over the step.
+        let sys = |_t: f32, x: &State<f32>| plant.derivative(x, tau);
+        if measure {
+            n_rk4.push(ic.instructions(
+                || {
+                    black_box(rk4_step(&sys, black_box(t), black_box(&s), black_box(DT)));
+                },
+                || {
+                    black_box((black_box(t), black_box(&s), black_box(DT)));
+                },
+            ));
+        }
+        s = rk4_step(&sys, t, &s, DT);
+        if !s.is_finite() {
+            return Err(Failure::NonFiniteState { k });
+        }
+        if s.theta.abs() > FALL_ANGLE {
+            return Err(Failure::Fall { k, theta: s.theta });
+        }
+    }
+
+    let (loop_instructions, loop_ticks) = ic.calibration;
+    hprintln!(
+        "calibration,instructions_per_systick_tick,{},{},{}",
+        ic.per_tick(),
+        loop_instructions,
+        loop_ticks
+    );
+    let known = ic.instructions(icount::known_block, icount::nothing);
+    hprintln!("calibration,known_block,{},{}", icount::KNOWN_BLOCK, known);
+    hprintln!("calibration,dwt_cyccnt,{}", if dwt_counts { "counts" } else { "not_emulated" });
+    hprintln!("calibration,repetitions,{}", icount::REPS);
+    hprintln!("instructions,what,min,median,max,samples");
+    for n in [
+        &mut n_cascade,
+        &mut n_projection,
+        &mut n_plus_fuzzy,
+        &mut n_fuzzy,
+        &mut n_reference,
+        &mut n_rk4,
+        &mut n_sincos,
+        &mut n_asin,
+        &mut n_sqrt,
+        &mut n_min,
+    ] {
+        n.report();
+    }
+    for (name, bytes) in
+        ["adaptive_robust_fuzzy", "robust_projection", "robust_plus_fuzzy", "fuzzy_balance"].iter().zip(stack)
+    {
+        hprintln!("stack_bytes,{},{}", name, bytes);
+    }
+    let sizes = [
+        core::mem::size_of_val(&cascade),
+        core::mem::size_of_val(&projection),
+        core::mem::size_of_val(&plus_fuzzy),
+        core::mem::size_of_val(&fuzzy),
+    ];
+    for (name, bytes) in
+        ["adaptive_robust_fuzzy", "robust_projection", "robust_plus_fuzzy", "fuzzy_balance"].iter().zip(sizes)
+    {
+        hprintln!("state_bytes,{},{}", name, bytes);
+    }
+    hprintln!("done,{},{}", STEPS, s.x);
+    Ok(())
+}
+
+#[exception]
+unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
+    hprintln!("error: HardFault at pc = {:#010x}", ef.pc());
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
