@@ -32,6 +32,41 @@ pub enum Command {
     ///
     /// Example: twip linearize scenarios/fig4.toml --json
     Linearize(LinearizeArgs),
+    /// Monte Carlo sweep: N runs of a scenario with the `--vary` keys drawn at random.
+    ///
+    /// Example: twip sweep scenarios/study-montecarlo-paper.toml --runs 1000 --seed 1
+    /// --vary plant.body_mass=pct(30) --out out/mc
+    #[command(after_long_help = crate::commands::sweep::AFTER_HELP)]
+    Sweep(crate::commands::sweep::SweepArgs),
+    /// Join the shard directories of one sweep into one runs.csv and summary.json.
+    ///
+    /// Example: twip merge shards/0 shards/1 shards/2 --out out/mc
+    #[command(after_long_help = crate::commands::merge::AFTER_HELP)]
+    Merge(crate::commands::merge::MergeArgs),
+    /// Region of attraction: which initial tilts and tilt rates each controller recovers from.
+    ///
+    /// Example: twip roa scenarios/study-roa.toml --theta0=-0.8:0.8:33 --theta-dot0=-4:4:33 --out out/roa
+    #[command(after_long_help = crate::commands::roa::AFTER_HELP)]
+    Roa(crate::commands::roa::RoaArgs),
+    /// Animate a run directory's trajectory.csv: the robot from the side, as a GIF.
+    ///
+    /// Example: twip animate out/fig4 --out robot.gif --speed 2
+    Animate(AnimateArgs),
+    /// Run one scenario with every controller (or a list): per-controller results, a comparison
+    /// table (Markdown on stdout, comparison.csv/.json) and an overlay figure.
+    ///
+    /// Example: twip compare scenarios/compare-rest.toml --controllers all --out out/compare-rest
+    #[command(after_long_help = crate::commands::compare::AFTER_HELP)]
+    Compare(crate::commands::compare::CompareArgs),
+    /// LQR design on the controller's belief: prints K, P, the closed-loop eigenvalues.
+    ///
+    /// Example: twip lqr --q 10,10,1,0.1 --r 10 --json
+    #[command(after_long_help = crate::commands::lqr::AFTER_HELP)]
+    Lqr(crate::commands::lqr::LqrArgs),
+    /// One self-contained HTML page for a run, comparison or sweep directory.
+    ///
+    /// Example: twip report out/fig4 (writes out/fig4/report.html)
+    Report(ReportArgs),
 }
 
 /// Options shared by every command that reads a scenario.
@@ -54,6 +89,9 @@ pub struct SimulateArgs {
     /// Scenario overrides.
     #[command(flatten)]
     pub scenario_args: ScenarioArgs,
+    /// Do not draw response.png/.svg and internals.png/.svg.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// `twip linearize`.
@@ -118,6 +156,42 @@ pub struct FuzzySurfaceArgs {
     /// Defuzzification method.
     #[arg(long, value_enum, default_value_t)]
     pub defuzz: Defuzz,
+    /// Also draw the surface as a heatmap with contours into FILE (.png or .svg).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// `twip animate`.
+#[derive(Debug, Args)]
+pub struct AnimateArgs {
+    /// A run directory (with trajectory.csv; summary.json and scenario.toml are used if present).
+    pub dir: PathBuf,
+    /// Output GIF (default DIR/robot.gif).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Simulated seconds per second of animation (1 = real time).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Frames per second (1..=50); runs longer than 600 frames are sampled more coarsely.
+    #[arg(long, default_value_t = 25)]
+    pub fps: u32,
+    /// Wheel radius r in metres (default: from DIR/scenario.toml, else 0.03).
+    #[arg(long)]
+    pub wheel_radius: Option<f64>,
+    /// Axle to body centre of mass l in metres; the body is drawn as a rod of length 2l
+    /// (default: from DIR/scenario.toml, else 0.15).
+    #[arg(long)]
+    pub body_length: Option<f64>,
+}
+
+/// `twip report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A run, comparison or sweep directory.
+    pub dir: PathBuf,
+    /// Output HTML file (default DIR/report.html).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
 }
 
 /// Parses the process arguments (exits with code 2 and a usage message on bad flags).

@@ -3,6 +3,7 @@
 mod cli;
 mod commands;
 mod output;
+mod plot;
 
 use std::process::ExitCode;
 

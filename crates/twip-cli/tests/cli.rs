@@ -35,7 +35,7 @@ fn every_shipped_scenario_runs() {
         }
         // One row per control period plus the initial state (or fewer, ending at a fall).
         let rows = csv.lines().count() - 1;
-        let period = 1e-3;
+        let period = twip_sim::Scenario::from_file(&sc, &[]).unwrap().sim.control_period;
         let duration = summary["duration"].as_f64().unwrap();
         if !summary["fell"].as_bool().unwrap() {
             assert_eq!(rows, (duration / period).round() as usize + 1, "{}", sc.display());

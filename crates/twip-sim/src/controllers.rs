@@ -5,7 +5,12 @@
 
 use crate::signal::TorqueSignal;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
+use twip_core::control::feedback_linearization::{FeedbackLinearization, FeedbackLinearizationConfig};
 use twip_core::control::literal::{RobustConfig, RobustController};
+use twip_core::control::lqr::{StateFeedback, StateFeedbackConfig};
+use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
+use twip_core::control::pid::{CascadePid, PidConfig};
+use twip_core::control::takagi_sugeno::{TakagiSugeno, TakagiSugenoConfig};
 use twip_core::fuzzy::{FuzzyBalance, FuzzyBalanceConfig};
 use twip_core::{Controller, ParamError, Params, Setpoint, State};
 
@@ -35,6 +40,35 @@ pub enum ControllerConfig {
     },
     /// Table 1 fuzzy balance only (`"fuzzy"`).
     Fuzzy(FuzzyBalanceConfig<f64>),
+    /// Linear state feedback `τ = −K (s − s_ref)` with `K` designed at load time (`"lqr"`,
+    /// `"dlqr"`, `"pole_placement"`).
+    StateFeedback {
+        /// The designed gain.
+        config: StateFeedbackConfig<f64>,
+        /// The controller's belief of the plant (what `K` was designed on).
+        nominal: Params<f64>,
+        /// The scenario kind string.
+        kind: &'static str,
+    },
+    /// Cascade PID (`"pid"`).
+    Pid(PidConfig<f64>),
+    /// PD + Table 1 fuzzy with a position loop (`"pd_fuzzy"`).
+    PdFuzzy(PdFuzzyConfig<f64>),
+    /// Partial feedback linearization of the tilt with a placed outer loop
+    /// (`"feedback_linearization"`).
+    FeedbackLinearization {
+        /// The designed outer-loop gain.
+        config: FeedbackLinearizationConfig<f64>,
+        /// The controller's belief of the plant.
+        nominal: Params<f64>,
+    },
+    /// Takagi–Sugeno model with parallel distributed compensation (`"takagi_sugeno"`).
+    TakagiSugeno {
+        /// The local gains and memberships.
+        config: TakagiSugenoConfig<f64>,
+        /// The controller's belief of the plant (what the local gains were designed on).
+        nominal: Params<f64>,
+    },
 }
 
 impl ControllerConfig {
@@ -46,6 +80,25 @@ impl ControllerConfig {
             Self::Cascade { kind, .. } => kind,
             Self::Robust { .. } => "robust",
             Self::Fuzzy(_) => "fuzzy",
+            Self::StateFeedback { kind, .. } => kind,
+            Self::Pid(_) => "pid",
+            Self::PdFuzzy(_) => "pd_fuzzy",
+            Self::FeedbackLinearization { .. } => "feedback_linearization",
+            Self::TakagiSugeno { .. } => "takagi_sugeno",
+        }
+    }
+
+    /// The controller's belief of the plant, for the kinds that have one in their configuration
+    /// (`None` for `"open_loop"`, `"fuzzy"`, `"pid"`, `"pd_fuzzy"`, which use no model).
+    #[must_use]
+    pub fn nominal(&self) -> Option<&Params<f64>> {
+        match self {
+            Self::Cascade { nominal, .. }
+            | Self::Robust { nominal, .. }
+            | Self::StateFeedback { nominal, .. }
+            | Self::FeedbackLinearization { nominal, .. }
+            | Self::TakagiSugeno { nominal, .. } => Some(nominal),
+            Self::OpenLoop(_) | Self::Fuzzy(_) | Self::Pid(_) | Self::PdFuzzy(_) => None,
         }
     }
 
@@ -62,6 +115,15 @@ impl ControllerConfig {
                 FuzzyBalance::try_new(*fuzzy)?,
             )?),
             Self::Fuzzy(c) => AnyController::Fuzzy(FuzzyBalance::try_new(*c)?),
+            Self::StateFeedback { config, .. } => {
+                AnyController::StateFeedback(StateFeedback::try_new(*config)?)
+            }
+            Self::Pid(c) => AnyController::Pid(CascadePid::try_new(*c)?),
+            Self::PdFuzzy(c) => AnyController::PdFuzzy(PdFuzzy::try_new(*c)?),
+            Self::FeedbackLinearization { config, nominal } => {
+                AnyController::FeedbackLinearization(FeedbackLinearization::try_new(*config, *nominal)?)
+            }
+            Self::TakagiSugeno { config, .. } => AnyController::TakagiSugeno(TakagiSugeno::try_new(*config)?),
         })
     }
 
@@ -101,6 +163,16 @@ pub enum AnyController {
     Robust(RobustController<f64>),
     /// See [`FuzzyBalance`].
     Fuzzy(FuzzyBalance<f64>),
+    /// See [`StateFeedback`].
+    StateFeedback(StateFeedback<f64>),
+    /// See [`CascadePid`].
+    Pid(CascadePid<f64>),
+    /// See [`PdFuzzy`].
+    PdFuzzy(PdFuzzy<f64>),
+    /// See [`FeedbackLinearization`].
+    FeedbackLinearization(FeedbackLinearization<f64>),
+    /// See [`TakagiSugeno`].
+    TakagiSugeno(TakagiSugeno<f64>),
 }
 
 macro_rules! forward {
@@ -110,6 +182,11 @@ macro_rules! forward {
             AnyController::Cascade($c) => $e,
             AnyController::Robust($c) => $e,
             AnyController::Fuzzy($c) => $e,
+            AnyController::StateFeedback($c) => $e,
+            AnyController::Pid($c) => $e,
+            AnyController::PdFuzzy($c) => $e,
+            AnyController::FeedbackLinearization($c) => $e,
+            AnyController::TakagiSugeno($c) => $e,
         }
     };
 }

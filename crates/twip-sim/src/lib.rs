@@ -18,6 +18,7 @@ pub mod plant;
 pub mod scenario;
 pub mod signal;
 pub mod simulate;
+pub mod study;
 pub mod trajectory;
 
 pub use scenario::{Scenario, ScenarioError};

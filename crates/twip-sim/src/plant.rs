@@ -63,9 +63,31 @@ impl Plant {
         }
     }
 
+    /// `true` when no effect acts on the plant: no friction, disturbance, slope or motor.
+    #[inline]
+    #[must_use]
+    pub fn is_bare(&self) -> bool {
+        self.friction.is_none() && self.disturbances.is_empty() && self.slope == 0.0 && self.motor.is_none()
+    }
+
     /// The state derivative at time `t` under `command`.
+    #[inline]
     #[must_use]
     pub fn derivative(&self, t: f64, s: &State<f64>, command: Command) -> State<f64> {
+        if self.is_bare() {
+            // The general path below with every effect absent performs exactly these operations;
+            // this small branch lets the model inline into the integrator's stages.
+            return match command {
+                Command::Torque(tau) => self.model.derivative(s, tau),
+                Command::Generalized(f) => self.model.derivative_generalized(s, f),
+            };
+        }
+        self.derivative_with_effects(t, s, command)
+    }
+
+    /// [`Plant::derivative`] with friction, disturbances, slope and motor.
+    #[inline(never)]
+    fn derivative_with_effects(&self, t: f64, s: &State<f64>, command: Command) -> State<f64> {
         let r = self.model.params().wheel_radius;
         let mut f = match command {
             Command::Torque(tau) => self.model.torque_force(self.wheel_torque(s, tau)),

@@ -92,10 +92,17 @@ fn surface(a: FuzzySurfaceArgs) -> Result<()> {
     if !(2..=2001).contains(&a.grid) {
         return Err(BadInput(format!("--grid must be between 2 and 2001 (got {})", a.grid)).into());
     }
+    if let Some(p) = &a.plot {
+        crate::plot::Format::from_path(p).map_err(|e| BadInput(format!("--plot: {e}")))?;
+    }
     let csv = surface_csv(a.grid, method(a.defuzz));
     match &a.out {
         Some(p) => write_atomic(p, csv.as_bytes())?,
         None => std::io::stdout().lock().write_all(csv.as_bytes())?,
+    }
+    if let Some(p) = &a.plot {
+        let name = format!("{:?}", a.defuzz).to_lowercase();
+        super::figures::fuzzy_surface(a.grid, method(a.defuzz), &name)?.save(p)?;
     }
     Ok(())
 }

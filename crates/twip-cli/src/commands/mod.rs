@@ -1,9 +1,17 @@
 //! The subcommands: each reads its input, calls `twip-sim`, and writes its outputs.
 //! One file per subcommand; shared helpers live here.
 
+mod animate;
+pub mod compare;
+mod figures;
 mod fuzzy;
 mod linearize;
+pub mod lqr;
+pub mod merge;
+mod report;
+pub mod roa;
 mod simulate;
+pub mod sweep;
 
 use crate::BadInput;
 use crate::cli::{Cli, Command};
@@ -20,6 +28,13 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::Fuzzy(c)) => fuzzy::run(c),
         Some(Command::Linearize(a)) => linearize::run(a),
+        Some(Command::Sweep(a)) => sweep::run(a),
+        Some(Command::Merge(a)) => merge::run(a),
+        Some(Command::Roa(a)) => roa::run(a),
+        Some(Command::Animate(a)) => animate::run(a),
+        Some(Command::Report(a)) => report::run(a),
+        Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Lqr(a)) => lqr::run(a),
     }
 }
 

@@ -1,6 +1,6 @@
 //! `twip simulate` and the default run.
 
-use super::{load, print_summary, run_checked, write_run};
+use super::{figures, load, print_summary, run_checked, write_run};
 use crate::cli::SimulateArgs;
 use anyhow::{Context, Result};
 use std::path::PathBuf;
@@ -12,7 +12,12 @@ pub fn default_run() -> Result<()> {
     let run = run_checked(&sc)?;
     let dir = PathBuf::from("out/fig4");
     write_run(&dir, &sc, &run)?;
+    figures::write_scenario(&dir, &sc)?;
+    let plots = figures::write_figures(&dir, &sc, &run)?;
+    let gif = figures::write_animation(&dir, &sc, &run)?;
+    let report = super::report::write(&dir, &dir.join("report.html"))?;
     print_summary(&dir, &run);
+    figures::print_outputs(&plots, gif.as_deref(), Some(&report));
     Ok(())
 }
 
@@ -25,6 +30,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         PathBuf::from("out").join(stem)
     });
     write_run(&dir, &sc, &run).context("writing the results")?;
+    figures::write_scenario(&dir, &sc).context("writing the results")?;
+    let plots = if a.no_plots { Vec::new() } else { figures::write_figures(&dir, &sc, &run)? };
     print_summary(&dir, &run);
+    figures::print_outputs(&plots, None, None);
     Ok(())
 }

@@ -22,7 +22,7 @@
 
 use super::spong::AdaptiveBound;
 use super::write_signals;
-use crate::fuzzy::{FuzzyBalance, FuzzyBalanceConfig, FuzzyEval};
+use crate::fuzzy::{Activation, FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, FuzzyOutput};
 use crate::real::{clamp, sign};
 use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, linearize};
 
@@ -177,8 +177,8 @@ pub struct CascadeTerms<T> {
     pub force: T,
     /// Tilt reference `θ_ref` \[rad\].
     pub theta_ref: T,
-    /// The inner fuzzy evaluation.
-    pub fuzzy: FuzzyEval<T>,
+    /// The inner fuzzy evaluation (its rule activation: [`AdaptiveRobustFuzzy::last_fuzzy`]).
+    pub fuzzy: FuzzyOutput<T>,
 }
 
 /// Names of the signals [`AdaptiveRobustFuzzy`] reports.
@@ -199,6 +199,8 @@ pub struct AdaptiveRobustFuzzy<T: Real> {
     rho_hat: T,
     pi1_hat: T,
     last: CascadeTerms<T>,
+    /// `false` before the first sample and after a reset (the readouts are then all zero).
+    sampled: bool,
 }
 
 impl<T: Real> AdaptiveRobustFuzzy<T> {
@@ -221,6 +223,7 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
             rho_hat: T::zero(),
             pi1_hat: pi.pi1(),
             last: CascadeTerms::default(),
+            sampled: false,
         };
         c.reset();
         Ok(c)
@@ -242,6 +245,13 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
     #[must_use]
     pub fn last_terms(&self) -> &CascadeTerms<T> {
         &self.last
+    }
+
+    /// The inner fuzzy evaluation of the last sample with its rule activation, recomputed from
+    /// the stored normalized inputs (all zero before the first sample and after a reset).
+    #[must_use]
+    pub fn last_fuzzy(&self) -> FuzzyEval<T> {
+        if self.sampled { self.fuzzy.expand(&self.last.fuzzy) } else { FuzzyEval::default() }
     }
 
     /// The settings.
@@ -276,7 +286,8 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         // A non-finite measurement must not command a full lean: hold the upright instead.
         let v = if v.is_finite() { v } else { T::zero() };
         let theta_ref = clamp(v, -self.sin_max, self.sin_max).asin();
-        let fz = self.fuzzy.evaluate(s.theta - theta_ref, s.theta_dot);
+        // The activation is derived from the stored `e_n`, `de_n` only when read out (`signals`).
+        let fz = self.fuzzy.output(s.theta - theta_ref, s.theta_dot);
         if let Some(a) = &self.config.adapt
             && !adaptive_parameters
             && w.is_finite()
@@ -289,6 +300,7 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
             self.pi1_hat = if next.is_finite() { next.max(T::of(0.1) * p1) } else { p1 };
         }
         self.last = CascadeTerms { y_tilde, sigma, w, u, force, theta_ref, fuzzy: fz };
+        self.sampled = true;
         fz.tau
     }
 
@@ -296,6 +308,7 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         self.rho_hat = self.config.adapt.map_or(self.config.rho, |a| a.rho0);
         self.pi1_hat = self.pi.pi1();
         self.last = CascadeTerms::default();
+        self.sampled = false;
     }
 
     fn theta_ref(&self) -> T {
@@ -308,7 +321,12 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
 
     fn signals(&self, out: &mut [T]) {
         let l = &self.last;
-        let [w1, w2, w3, _] = l.fuzzy.activation.strongest().map(|f| f.strength);
+        let activation = if self.sampled {
+            self.fuzzy.engine().activation(l.fuzzy.e_n, l.fuzzy.de_n)
+        } else {
+            Activation::default()
+        };
+        let [w1, w2, w3, _] = activation.strongest().map(|f| f.strength);
         write_signals(
             out,
             &[

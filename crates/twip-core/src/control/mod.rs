@@ -4,10 +4,22 @@
 //!   and Slotine–Li parameter adaptation; used literally ([`literal`]) and on the fully actuated twin.
 //! - [`cascade`]: the design that balances the real (underactuated) robot: adaptive-robust position
 //!   loop on the balance point, Table 1 fuzzy balance loop.
+//!
+//! The baselines of the paper's related work (`docs/CONTROLLERS.md` compares them):
+//! - [`lqr`]: linear state feedback `τ = −K (s − s_ref)` (LQR, discrete LQR, pole placement);
+//! - [`pid`]: cascade PID (bounded-tilt position PD, tilt PID with anti-windup);
+//! - [`pd_fuzzy`]: PD + Table 1 fuzzy on the tilt, with the same position loop;
+//! - [`feedback_linearization`]: Spong's partial feedback linearization of the tilt;
+//! - [`takagi_sugeno`]: a Takagi–Sugeno fuzzy model with parallel distributed compensation.
 
 pub mod cascade;
+pub mod feedback_linearization;
 pub mod literal;
+pub mod lqr;
+pub mod pd_fuzzy;
+pub mod pid;
 pub mod spong;
+pub mod takagi_sugeno;
 
 pub use crate::reference::Setpoint;
 use crate::{Real, State};

@@ -1,7 +1,7 @@
 //! The aggregated output fuzzy set and its exact defuzzifiers (the derivation is on
 //! [`Aggregate`]).
 
-use super::partition::Partition;
+use super::partition::{Partition, min_nn};
 use crate::Real;
 
 /// How the aggregated output set is turned into a crisp value.
@@ -121,7 +121,7 @@ pub(crate) fn centroid_of<T: Real, const N: usize>(heights: &[T; N], partition: 
         moment = moment + c * a;
     }
     for ((&a, &b), &c) in heights.iter().zip(heights.iter().skip(1)).zip(centres.iter()) {
-        let m = a.min(b).min(half);
+        let m = min_nn(min_nn(a, b), half);
         let o = m * (one - m);
         area = area - o;
         moment = moment - (c + half * step) * o;

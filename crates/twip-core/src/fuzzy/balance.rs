@@ -50,6 +50,23 @@ impl<T: Real> FuzzyBalanceConfig<T> {
     }
 }
 
+/// What one evaluation of [`FuzzyBalance`] produced, without the rule activation: the normalized
+/// inputs, the normalized output and the torque.
+///
+/// Controllers keep this after each sample and derive the activation from `e_n`, `de_n` only
+/// when it is read out ([`FuzzyBalance::expand`]), so the control step does not pay for logging.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FuzzyOutput<T> {
+    /// Normalized tilt error `e_n in [-1, 1]`.
+    pub e_n: T,
+    /// Normalized tilt-rate error `de_n in [-1, 1]`.
+    pub de_n: T,
+    /// Normalized output `u_n in [-1, 1]`.
+    pub u_n: T,
+    /// Motor torque `tau = U u_n` \[N·m\].
+    pub tau: T,
+}
+
 /// Everything one evaluation of [`FuzzyBalance`] computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FuzzyEval<T> {
@@ -78,20 +95,21 @@ pub const SIGNAL_NAMES: [&str; 7] = ["e_n", "de_n", "u_n", "w1", "w2", "w3", "w4
 pub struct FuzzyBalance<T> {
     config: FuzzyBalanceConfig<T>,
     engine: Mamdani<T, 5>,
-    last: FuzzyEval<T>,
+    /// The last sample's output; `None` before the first sample and after a reset.
+    last: Option<FuzzyOutput<T>>,
 }
 
 impl<T: Real> FuzzyBalance<T> {
     /// A controller with the given settings; fails if a scale factor is not finite and > 0.
     pub fn try_new(config: FuzzyBalanceConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self { config, engine: Mamdani::table1(), last: FuzzyEval::default() })
+        Ok(Self { config, engine: Mamdani::table1(), last: None })
     }
 
     /// The paper's controller with the default settings of [`FuzzyBalanceConfig`].
     #[must_use]
     pub fn paper() -> Self {
-        Self { config: FuzzyBalanceConfig::default(), engine: Mamdani::table1(), last: FuzzyEval::default() }
+        Self { config: FuzzyBalanceConfig::default(), engine: Mamdani::table1(), last: None }
     }
 
     /// The settings.
@@ -128,36 +146,53 @@ impl<T: Real> FuzzyBalance<T> {
         self.torque(theta - theta_ref, theta_dot - theta_dot_ref)
     }
 
-    /// The torque with every intermediate value, for logging.
+    /// The torque with the normalized inputs and output, but not the activation (the hot path
+    /// of the controllers; [`expand`](Self::expand) adds the activation).
+    #[inline]
     #[must_use]
-    pub fn evaluate(&self, e: T, de: T) -> FuzzyEval<T> {
+    pub fn output(&self, e: T, de: T) -> FuzzyOutput<T> {
         let (e_n, de_n) = self.normalize(e, de);
         let u_n = self.engine.evaluate(e_n, de_n, self.config.defuzzifier);
+        FuzzyOutput { e_n, de_n, u_n, tau: self.config.u_scale * u_n }
+    }
+
+    /// The full evaluation behind `out`: the activation is a function of `e_n`, `de_n` alone,
+    /// so it is exactly the one [`evaluate`](Self::evaluate) reports for the same inputs.
+    #[must_use]
+    pub fn expand(&self, out: &FuzzyOutput<T>) -> FuzzyEval<T> {
         FuzzyEval {
-            e_n,
-            de_n,
-            u_n,
-            tau: self.config.u_scale * u_n,
-            activation: self.engine.activation(e_n, de_n),
+            e_n: out.e_n,
+            de_n: out.de_n,
+            u_n: out.u_n,
+            tau: out.tau,
+            activation: self.engine.activation(out.e_n, out.de_n),
         }
     }
 
-    /// The evaluation of the last [`Controller::control`] call (zeros after a reset).
+    /// The torque with every intermediate value, for logging.
     #[must_use]
-    pub fn last(&self) -> &FuzzyEval<T> {
-        &self.last
+    pub fn evaluate(&self, e: T, de: T) -> FuzzyEval<T> {
+        self.expand(&self.output(e, de))
+    }
+
+    /// The evaluation of the last [`Controller::control`] call (zeros after a reset; the
+    /// activation is recomputed from the stored normalized inputs).
+    #[must_use]
+    pub fn last(&self) -> FuzzyEval<T> {
+        self.last.map_or_else(FuzzyEval::default, |out| self.expand(&out))
     }
 }
 
 /// Balance only: `theta_ref = 0`, `theta_dot_ref = 0`; the position setpoint is ignored.
 impl<T: Real> Controller<T> for FuzzyBalance<T> {
     fn control(&mut self, _t: T, _dt: T, state: &State<T>, _setpoint: &Setpoint<T>) -> T {
-        self.last = self.evaluate(state.theta, state.theta_dot);
-        self.last.tau
+        let out = self.output(state.theta, state.theta_dot);
+        self.last = Some(out);
+        out.tau
     }
 
     fn reset(&mut self) {
-        self.last = FuzzyEval::default();
+        self.last = None;
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -165,7 +200,7 @@ impl<T: Real> Controller<T> for FuzzyBalance<T> {
     }
 
     fn signals(&self, out: &mut [T]) {
-        let l = &self.last;
+        let l = self.last();
         let [w1, w2, w3, w4] = l.activation.strongest().map(|f| f.strength);
         for (o, v) in out.iter_mut().zip([l.e_n, l.de_n, l.u_n, w1, w2, w3, w4]) {
             *o = v;

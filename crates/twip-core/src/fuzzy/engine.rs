@@ -4,7 +4,7 @@ use core::fmt;
 
 use super::TABLE1;
 use super::aggregate::{Aggregate, Defuzzifier, centroid_of};
-use super::partition::{Fuzzified, Partition};
+use super::partition::{Fuzzified, Partition, max_nn, min_nn};
 use crate::Real;
 
 /// A rule table entry that names an output set that does not exist.
@@ -139,7 +139,7 @@ impl<T: Real, const N: usize> Mamdani<T, N> {
             e_set,
             de_set,
             out_set: self.rule(e_set, de_set),
-            strength: mu_e.min(mu_de),
+            strength: min_nn(mu_e, mu_de),
         };
         Activation {
             rules: [
@@ -166,7 +166,7 @@ impl<T: Real, const N: usize> Mamdani<T, N> {
         let mut h = [T::zero(); N];
         for f in self.activation(e_n, de_n).rules {
             if let Some(slot) = h.get_mut(f.out_set) {
-                *slot = slot.max(f.strength);
+                *slot = max_nn(*slot, f.strength);
             }
         }
         h

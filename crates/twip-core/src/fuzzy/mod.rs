@@ -94,7 +94,7 @@ mod engine;
 mod partition;
 
 pub use aggregate::{Aggregate, Defuzzifier};
-pub use balance::{FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, SIGNAL_NAMES};
+pub use balance::{FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, FuzzyOutput, SIGNAL_NAMES};
 pub use engine::{Activation, Firing, Mamdani, RuleError};
 pub use partition::{Fuzzified, Partition, normalize};
 

@@ -1,6 +1,7 @@
 //! The uniform triangular partition of `[-1, 1]` shared by both inputs and the output.
 
 use crate::Real;
+use num_traits::NumCast;
 
 /// `x` made safe for the partition: NaN maps to `0`, everything else is clamped to `[-1, 1]`
 /// (so `±inf` maps to `±1`).
@@ -11,6 +12,22 @@ use crate::Real;
 #[must_use]
 pub fn normalize<T: Real>(x: T) -> T {
     if x.is_nan() { T::zero() } else { x.max(-T::one()).min(T::one()) }
+}
+
+/// `min(a, b)` for operands that are never NaN (memberships, firing strengths, clip heights):
+/// one comparison, where `Float::min` also pays for its NaN rule (an `fminf` call on a
+/// Cortex-M4F). For non-NaN operands it returns the same value as `a.min(b)`; the engine never
+/// produces `-0` (memberships are `frac` and `1 - frac` with `frac >= +0`), so no signed zeros
+/// need telling apart either.
+#[inline(always)]
+pub(crate) fn min_nn<T: Real>(a: T, b: T) -> T {
+    if b < a { b } else { a }
+}
+
+/// `max(a, b)` for operands that are never NaN; see [`min_nn`].
+#[inline(always)]
+pub(crate) fn max_nn<T: Real>(a: T, b: T) -> T {
+    if b > a { b } else { a }
 }
 
 /// `N` triangular fuzzy sets evenly spaced on `[-1, 1]`: set `i` is centred at
@@ -101,10 +118,13 @@ impl<T: Real, const N: usize> Partition<T, N> {
     #[must_use]
     pub fn fuzzify(&self, x: T) -> Fuzzified<T> {
         let s = (normalize(x) + T::one()) * self.inv_step; // in [0, N-1]
-        // s >= 0, so truncation is floor (and cheaper than libm's floor); `as` saturates and
-        // maps NaN to 0, so this never panics; min keeps lower + 1 < N.
-        let lower = (Real::to_f64(s) as usize).min(N.saturating_sub(2));
-        let frac = (s - T::of(lower as f64)).max(T::zero()).min(T::one());
+        // s >= 0, so truncation is floor (and cheaper than libm's floor). `to_u32` converts in
+        // `T` itself (no detour through `f64`, which a Cortex-M4F emulates) and is `None` only
+        // for NaN or out of range, which `s` never is; min keeps lower + 1 < N. `lower` is a small
+        // integer, so converting it back is exact in `f32` and `f64` alike.
+        let lower = s.to_u32().map_or(0, |i| i as usize).min(N.saturating_sub(2));
+        let base = <T as NumCast>::from(lower).unwrap_or_else(T::zero);
+        let frac = (s - base).max(T::zero()).min(T::one());
         Fuzzified { lower, mu: [T::one() - frac, frac] }
     }
 }

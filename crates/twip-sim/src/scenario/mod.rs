@@ -6,6 +6,7 @@
 //! 2. `--set section.key=value` overrides are applied to the parsed table and deserialized again;
 //! 3. every value is range-checked and defaults (the paper's robot and task) fill the gaps.
 
+mod baselines;
 mod effects;
 mod error;
 mod locate;
@@ -13,6 +14,7 @@ pub mod overrides;
 pub mod spec;
 mod validate;
 
+pub use baselines::closed_loop_kinds;
 pub use error::ScenarioError;
 
 use crate::controllers::ControllerConfig;

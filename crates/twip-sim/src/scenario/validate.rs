@@ -25,8 +25,20 @@ pub const MAX_STEPS: f64 = 1e8;
 pub const MAX_SAMPLES: f64 = 1e7;
 
 /// The controller kinds a scenario may name.
-pub const CONTROLLER_KINDS: &[&str] =
-    &["adaptive_robust_fuzzy", "slotine_li", "robust", "fuzzy", "open_loop"];
+pub const CONTROLLER_KINDS: &[&str] = &[
+    "adaptive_robust_fuzzy",
+    "slotine_li",
+    "robust",
+    "fuzzy",
+    "lqr",
+    "dlqr",
+    "pole_placement",
+    "pid",
+    "pd_fuzzy",
+    "feedback_linearization",
+    "takagi_sugeno",
+    "open_loop",
+];
 /// The controller used when `[controller]` is absent or has no `kind`: the paper's cascade.
 pub const DEFAULT_CONTROLLER: &str = "adaptive_robust_fuzzy";
 
@@ -208,7 +220,7 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
     {
         return Err(ctx.err("plant.actuation", "the fully actuated twin takes no [actuator] or [sensors]"));
     }
-    let controller = controller(ctx, spec.controller.unwrap_or_default(), actuation)?;
+    let controller = controller(ctx, spec.controller.unwrap_or_default(), actuation, sim.control_period)?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
         None => 0,
@@ -233,7 +245,7 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
 }
 
 /// Deserializes the rest of a controller table into the spec of its kind.
-fn kind_spec<T: for<'de> Deserialize<'de>>(
+pub(super) fn kind_spec<T: for<'de> Deserialize<'de>>(
     ctx: &Context<'_>,
     kind: &str,
     table: toml::Table,
@@ -254,6 +266,7 @@ fn controller(
     ctx: &Context<'_>,
     mut table: toml::Table,
     actuation: Actuation,
+    control_period: f64,
 ) -> Result<ControllerConfig, ScenarioError> {
     let kind = match table.remove("kind") {
         None => DEFAULT_CONTROLLER.to_string(),
@@ -287,12 +300,15 @@ fn controller(
             nominal(ctx, spec.nominal.as_ref())?;
             Ok(ControllerConfig::Fuzzy(fuzzy(ctx, spec.fuzzy.as_ref(), FuzzyBalanceConfig::default())?))
         }
+        k if super::baselines::BASELINE_KINDS.contains(&k) => {
+            super::baselines::controller(ctx, k, table, control_period)
+        }
         other => Err(ctx.err("controller.kind", format!("`{other}` is not implemented"))),
     }
 }
 
 /// `[controller.nominal]`: the controller's belief, defaulting to the paper's robot (never to `[plant]`).
-fn nominal(ctx: &Context<'_>, spec: Option<&ParamsSpec>) -> Result<Params<f64>, ScenarioError> {
+pub(super) fn nominal(ctx: &Context<'_>, spec: Option<&ParamsSpec>) -> Result<Params<f64>, ScenarioError> {
     let spec = spec.cloned().unwrap_or_default();
     if spec.actuation.is_some() {
         return Err(ctx.err("controller.nominal.actuation", "is a key of [plant] only"));
@@ -310,7 +326,7 @@ fn gain(
     Ok([ctx.positive(key, Some(a), default)?, ctx.positive(key, Some(b), default)?])
 }
 
-fn fuzzy(
+pub(super) fn fuzzy(
     ctx: &Context<'_>,
     spec: Option<&FuzzySpec>,
     base: FuzzyBalanceConfig<f64>,

@@ -84,9 +84,8 @@ impl FromStr for VarySpec {
             return Err(bad("the key must be a dotted path such as `plant.body_mass`".into()));
         }
         let dist = dist.trim();
-        let (name, rest) = dist
-            .split_once('(')
-            .ok_or_else(|| bad(format!("`{dist}` is not a distribution (no `(`)")))?;
+        let (name, rest) =
+            dist.split_once('(').ok_or_else(|| bad(format!("`{dist}` is not a distribution (no `(`)")))?;
         let args = rest.strip_suffix(')').ok_or_else(|| bad(format!("`{dist}` lacks its closing `)`")))?;
         let args: Vec<&str> = args.split(',').map(str::trim).collect();
         let name = name.trim();
@@ -124,7 +123,9 @@ impl FromStr for VarySpec {
             }
             "list" => {
                 if args.iter().any(|a| a.is_empty()) {
-                    return Err(bad("list(..) needs one or more non-empty values separated by commas".into()));
+                    return Err(
+                        bad("list(..) needs one or more non-empty values separated by commas".into()),
+                    );
                 }
                 Dist::List(args.iter().map(|a| (*a).to_string()).collect())
             }
@@ -147,9 +148,9 @@ impl Sampler {
     pub(crate) fn new(spec: &VarySpec, own: Option<f64>) -> Result<Self, String> {
         Ok(match &spec.dist {
             Dist::Uniform { low, high } => Self::Uniform { low: *low, high: *high },
-            Dist::Normal { mean, std_dev } => {
-                Self::Normal(Normal::new(*mean, *std_dev).map_err(|e| format!("normal({mean},{std_dev}): {e}"))?)
-            }
+            Dist::Normal { mean, std_dev } => Self::Normal(
+                Normal::new(*mean, *std_dev).map_err(|e| format!("normal({mean},{std_dev}): {e}"))?,
+            ),
             Dist::Pct(p) => {
                 let v = own.ok_or_else(|| {
                     format!(
@@ -284,7 +285,12 @@ fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
                 param(nominal, name)
             }
             // The fuzzy kind accepts a belief but does not use it; it validates to the paper's robot.
-            ControllerConfig::Fuzzy(_) => param(&Params::paper(), name),
+            ControllerConfig::Fuzzy(_) | ControllerConfig::Pid(_) | ControllerConfig::PdFuzzy(_) => {
+                param(&Params::paper(), name)
+            }
+            ControllerConfig::StateFeedback { nominal, .. }
+            | ControllerConfig::FeedbackLinearization { nominal, .. }
+            | ControllerConfig::TakagiSugeno { nominal, .. } => param(nominal, name),
             ControllerConfig::OpenLoop(_) => None,
         };
     }
@@ -327,6 +333,27 @@ fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
                 .or_else(|| r.strip_prefix("adapt.").and_then(|n| bound(c.adapt.as_ref(), n))),
         },
         ControllerConfig::Fuzzy(f) => rest.strip_prefix("fuzzy.").and_then(|n| fuzzy_scale(f, n)),
+        ControllerConfig::Pid(c) => match rest {
+            "kp" => Some(c.kp),
+            "ki" => Some(c.ki),
+            "kd" => Some(c.kd),
+            "derivative_filter" => Some(c.derivative_filter),
+            "position_kp" => Some(c.position.kp),
+            "position_kd" => Some(c.position.kd),
+            "theta_max" => Some(c.position.theta_max),
+            _ => None,
+        },
+        ControllerConfig::PdFuzzy(c) => match rest {
+            "kp" => Some(c.kp),
+            "kd" => Some(c.kd),
+            "position_kp" => Some(c.position.kp),
+            "position_kd" => Some(c.position.kd),
+            "theta_max" => Some(c.position.theta_max),
+            r => r.strip_prefix("fuzzy.").and_then(|n| fuzzy_scale(&c.fuzzy, n)),
+        },
+        ControllerConfig::TakagiSugeno { config: c, .. } => (rest == "theta_m").then_some(c.theta_m),
+        // Only the designed gains are kept for these; their weights and poles have no number here.
+        ControllerConfig::StateFeedback { .. } | ControllerConfig::FeedbackLinearization { .. } => None,
         ControllerConfig::OpenLoop(_) => None,
     }
 }
@@ -343,14 +370,14 @@ mod tests {
 
     #[test]
     fn distributions_parse() {
-        assert_eq!(parse("plant.body_mass=uniform(0.5, 0.9)").unwrap().dist, Dist::Uniform {
-            low: 0.5,
-            high: 0.9
-        });
-        assert_eq!(parse("initial.theta=normal(0,0.01)").unwrap().dist, Dist::Normal {
-            mean: 0.0,
-            std_dev: 0.01
-        });
+        assert_eq!(
+            parse("plant.body_mass=uniform(0.5, 0.9)").unwrap().dist,
+            Dist::Uniform { low: 0.5, high: 0.9 }
+        );
+        assert_eq!(
+            parse("initial.theta=normal(0,0.01)").unwrap().dist,
+            Dist::Normal { mean: 0.0, std_dev: 0.01 }
+        );
         let p = parse(" plant.com_distance = pct(30) ").unwrap();
         assert_eq!((p.key.as_str(), p.dist), ("plant.com_distance", Dist::Pct(30.0)));
         assert_eq!(

@@ -78,10 +78,8 @@ pub enum MergeError {
         dir: String,
     },
     /// Shards missing.
-    #[error("shard{} {} of {count} missing (every shard 0/{count} to {}/{count} must be given once)",
-        if missing.len() == 1 { " is" } else { "s are" },
-        missing.iter().map(|k| format!("{k}/{count}")).collect::<Vec<_>>().join(", "),
-        count - 1)]
+    #[error("{} missing (each shard 0/{count} to {}/{count} must be given exactly once)",
+        list_missing(missing, *count), count - 1)]
     Missing {
         /// The missing shard indices (the first 20 at most).
         missing: Vec<u64>,
@@ -93,6 +91,14 @@ pub enum MergeError {
 /// At most this many missing shards are named in an error.
 const MAX_LISTED: usize = 20;
 
+fn list_missing(missing: &[u64], count: u64) -> String {
+    let names: Vec<String> = missing.iter().map(|k| format!("{k}/{count}")).collect();
+    match names.len() {
+        1 => format!("shard {} is", names[0]),
+        _ => format!("shards {} are", names.join(", ")),
+    }
+}
+
 fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string(v).unwrap_or_default()
 }
@@ -102,12 +108,14 @@ pub fn merge_shards(shards: &[ShardData], command: &str) -> Result<Merged, Merge
     let first = shards.first().ok_or(MergeError::NoShards)?;
     let mut parsed = Vec::with_capacity(shards.len());
     for s in shards {
-        let summary: SweepSummary = serde_json::from_str(&s.summary_json)
-            .map_err(|e| MergeError::BadSummary { dir: s.dir.clone(), reason: format!("not a sweep summary: {e}") })?;
+        let summary: SweepSummary = serde_json::from_str(&s.summary_json).map_err(|e| {
+            MergeError::BadSummary { dir: s.dir.clone(), reason: format!("not a sweep summary: {e}") }
+        })?;
         let Some(shard) = summary.shard else {
             return Err(MergeError::BadSummary {
                 dir: s.dir.clone(),
-                reason: "is a merged summary, not one shard's (merge the shard directories themselves)".into(),
+                reason: "is a merged summary, not one shard's (merge the shard directories themselves)"
+                    .into(),
             });
         };
         parsed.push((s, summary.settings, shard));
@@ -137,10 +145,17 @@ pub fn merge_shards(shards: &[ShardData], command: &str) -> Result<Merged, Merge
     let mut by_index = std::collections::BTreeMap::new();
     for (j, (s, _, shard)) in parsed.iter().enumerate() {
         if shard.index >= shard.count {
-            return Err(MergeError::BadSummary { dir: s.dir.clone(), reason: format!("shard {shard} is out of range") });
+            return Err(MergeError::BadSummary {
+                dir: s.dir.clone(),
+                reason: format!("shard {shard} is out of range"),
+            });
         }
         if let Some(prev) = by_index.insert(shard.index, j) {
-            return Err(MergeError::Duplicate { shard: *shard, first_dir: parsed[prev].0.dir.clone(), dir: s.dir.clone() });
+            return Err(MergeError::Duplicate {
+                shard: *shard,
+                first_dir: parsed[prev].0.dir.clone(),
+                dir: s.dir.clone(),
+            });
         }
     }
     if by_index.len() as u64 != count {
@@ -148,8 +163,11 @@ pub fn merge_shards(shards: &[ShardData], command: &str) -> Result<Merged, Merge
         let missing = (0..count).filter(|k| !by_index.contains_key(k)).take(MAX_LISTED).collect();
         return Err(MergeError::Missing { missing, count });
     }
-    let keys: Vec<String> =
-        base.vary.iter().map(|v| v.split_once('=').map_or(v.as_str(), |(k, _)| k).trim().to_string()).collect();
+    let keys: Vec<String> = base
+        .vary
+        .iter()
+        .map(|v| v.split_once('=').map_or(v.as_str(), |(k, _)| k).trim().to_string())
+        .collect();
     let mut rows = Vec::with_capacity(usize::try_from(base.runs).unwrap_or(0));
     let mut dirs = Vec::with_capacity(parsed.len());
     for j in by_index.values() {
@@ -182,6 +200,10 @@ mod tests {
     use crate::study::sweep::{Sweep, SweepSpec};
 
     fn shard_dir(k: u64, n: u64, seed: u64) -> ShardData {
+        shard(k, n, seed).0
+    }
+
+    fn shard(k: u64, n: u64, seed: u64) -> (ShardData, SweepSummary) {
         let spec = SweepSpec {
             text: "[simulation]\nduration = 0.2\n".into(),
             origin: "t.toml".into(),
@@ -193,36 +215,39 @@ mod tests {
         };
         let s = Sweep::new(spec).unwrap();
         let rows = s.run(1, &|_, _| {}).unwrap();
-        ShardData {
+        let summary = s.summary("c", &rows);
+        let data = ShardData {
             dir: format!("shards/{k}"),
-            summary_json: serde_json::to_string(&s.summary("c", &rows)).unwrap(),
+            summary_json: serde_json::to_string(&summary).unwrap(),
             runs_csv: s.runs_csv(&rows),
-        }
+        };
+        (data, summary)
     }
 
     #[test]
     fn merged_shards_equal_the_unsharded_sweep() {
-        let whole = shard_dir(0, 1, 3);
+        let (whole, mut one) = shard(0, 1, 3);
         let parts = [shard_dir(2, 3, 3), shard_dir(0, 3, 3), shard_dir(1, 3, 3)];
         let m = merge_shards(&parts, "merge").unwrap();
         assert_eq!(m.runs_csv, whole.runs_csv);
-        let mut one: SweepSummary = serde_json::from_str(&whole.summary_json).unwrap();
         assert_eq!(m.summary.merged_from, ["shards/0", "shards/1", "shards/2"]);
         one.command = "merge".into();
         one.shard = None;
         one.merged_from = m.summary.merged_from.clone();
         assert_eq!(m.summary, one);
         // An unsharded output is a complete sweep of one shard.
-        assert_eq!(merge_shards(&[whole.clone()], "m").unwrap().runs_csv, whole.runs_csv);
+        assert_eq!(merge_shards(std::slice::from_ref(&whole), "m").unwrap().runs_csv, whole.runs_csv);
     }
 
     #[test]
     fn merge_refuses_missing_duplicate_and_foreign_shards() {
         let e = merge_shards(&[shard_dir(0, 3, 3), shard_dir(2, 3, 3)], "m").unwrap_err();
         assert_eq!(e, MergeError::Missing { missing: vec![1], count: 3 });
-        assert!(e.to_string().contains("shard is 1/3 missing"), "{e}");
+        assert!(e.to_string().starts_with("shard 1/3 is missing"), "{e}");
         let e = merge_shards(&[shard_dir(0, 2, 3), shard_dir(0, 2, 3)], "m").unwrap_err();
-        assert!(matches!(e, MergeError::Duplicate { .. }) && e.to_string().contains("shard 0/2 is given twice"));
+        assert!(
+            matches!(e, MergeError::Duplicate { .. }) && e.to_string().contains("shard 0/2 is given twice")
+        );
         let e = merge_shards(&[shard_dir(0, 2, 3), shard_dir(1, 2, 4)], "m").unwrap_err();
         assert!(matches!(e, MergeError::Mismatch { setting: "seed", .. }), "{e}");
         assert!(e.to_string().contains("its seed is 4, not 3"), "{e}");

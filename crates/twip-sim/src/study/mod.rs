@@ -8,6 +8,8 @@
 //! seed (`ChaCha8Rng::seed_from_u64(seed)` then `set_stream(i)`), and its scenario gets
 //! `noise_stream = i`, so every run is a pure function of `(scenario, overrides, vary, seed, i)`:
 //! the results do not depend on the thread count or on how the runs are split into shards.
+//! (Random effects of the scenario — wind, sensor noise — draw from the scenario's own `seed` key
+//! on that stream, not from the sweep seed; vary it with `--set seed=K`.)
 //!
 //! A shard `k/n` (0-based `k`, `0 <= k < n`, see [`Shard`]) runs the contiguous block of run
 //! indices `[k·N/n, (k+1)·N/n)`. Each shard writes a `runs.csv` and a `summary.json`;
@@ -34,7 +36,7 @@ pub mod sweep;
 
 pub use dist::{Dist, VarySpec};
 pub use merge::{MergeError, ShardData, merge_shards};
-pub use roa::{Axis, Outcome, Roa, RoaCell, RoaError, RoaSummary};
+pub use roa::{Axis, Outcome, Roa, RoaCell, RoaError, RoaSpec, RoaSummary};
 pub use stats::{MetricStats, percentile, wilson_interval};
 pub use sweep::{RunMetrics, RunRow, Sweep, SweepError, SweepSettings, SweepSpec, SweepSummary, run_sweep};
 
@@ -141,6 +143,23 @@ pub fn fnv1a64(bytes: &[u8]) -> String {
 #[must_use]
 pub fn exact(v: f64) -> String {
     format!("{v:?}")
+}
+
+/// The text of a scenario error for a failure row: like its `Display` but without the file name,
+/// so that rows do not depend on where each shard found the scenario file.
+pub(crate) fn scenario_error_text(e: &crate::ScenarioError) -> String {
+    let mut out = String::new();
+    if let Some(l) = e.line {
+        out.push_str(&format!("line {l}: "));
+    }
+    if let Some(o) = &e.from_override {
+        out.push_str(&format!("--set {o}: "));
+    }
+    if let Some(k) = &e.key {
+        out.push_str(&format!("`{k}`: "));
+    }
+    out.push_str(&e.message);
+    csv::one_line(&out)
 }
 
 /// Builds a local thread pool of `threads` workers (0: one per core).

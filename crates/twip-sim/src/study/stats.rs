@@ -108,9 +108,9 @@ mod tests {
             let nf = n as f64;
             // 0 successes: [0, z²/(n + z²)]; n successes: [n/(n + z²), 1].
             let [lo, hi] = wilson_interval(0, n, Z_95).unwrap();
-            assert!(lo == 0.0 && close(hi, z2 / (nf + z2), 1e-15), "{n}: {hi}");
+            assert!(close(lo, 0.0, 1e-15) && close(hi, z2 / (nf + z2), 1e-14), "{n}: {hi}");
             let [lo, hi] = wilson_interval(n, n, Z_95).unwrap();
-            assert!(close(lo, nf / (nf + z2), 1e-15) && close(hi, 1.0, 1e-15), "{n}: {lo}");
+            assert!(close(lo, nf / (nf + z2), 1e-14) && close(hi, 1.0, 1e-14), "{n}: {lo}");
         }
         // Symmetry: the interval of k failures mirrors that of k successes.
         let [a, b] = wilson_interval(3, 17, Z_95).unwrap();

@@ -1,0 +1,297 @@
+//! `twip compare`: one scenario, every controller, one table.
+
+use super::{figures, write_run};
+use crate::BadInput;
+use crate::output::{ensure_dir, write_atomic};
+use crate::plot::{self, Meta};
+use anyhow::{Context, Result};
+use clap::Args;
+use serde_json::{Value, json};
+use std::cmp::Ordering;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use twip_sim::metrics::Summary;
+use twip_sim::scenario::closed_loop_kinds;
+use twip_sim::{Run, Scenario, run_scenario};
+
+/// `twip compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The scenario file (TOML): plant, start, reference, effects; its `[controller]` table is
+    /// replaced for each run by `{ kind = ... }` plus its `[controller.nominal]`.
+    pub scenario: PathBuf,
+    /// `all` (every closed-loop kind) or a comma-separated list of kinds.
+    #[arg(long, default_value = "all", value_name = "all|KIND,KIND,...")]
+    pub controllers: String,
+    /// Output directory (created if missing; default `out/compare-<scenario file stem>`).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Do not draw the per-controller figures and the overlay.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Scenario overrides, applied to every run after the controller table is replaced.
+    #[command(flatten)]
+    pub scenario_args: crate::cli::ScenarioArgs,
+}
+
+/// Help text after the options.
+pub const AFTER_HELP: &str = "\
+Each controller runs with its own defaults on the same plant, initial state, reference,
+disturbances and seed: the file's [controller] table is replaced by { kind = K } and the file's
+[controller.nominal] (the controllers' belief of the plant). --set applies to every run, so
+--set controller.<key> works only for a key every listed kind accepts (e.g. nominal.*).
+
+Writes DIR/<kind>/ (trajectory.csv, summary.json, scenario.toml, figures) for every kind,
+DIR/comparison.csv and DIR/comparison.json (one row per kind, summary.json's metric names) and
+DIR/comparison.png/.svg (every run overlaid), and prints a Markdown table.
+
+Rank: runs that did not fall first; among them those that settled (last entry into |x - target|
+< 1 cm) before those that did not; then by settling time, then by control energy (integral of
+tau^2 dt); runs that did not settle by final position error; fallen runs last, the longest
+survivor first. Every kind listed appears, fallen or not.
+
+Examples:
+  twip compare scenarios/compare-rest.toml --controllers all --out out/compare-rest
+  twip compare scenarios/fig4.toml --controllers lqr,pid,takagi_sugeno --set initial.theta=0.5";
+
+/// The metrics of a row, in table order: (summary.json key, column header).
+const COLUMNS: [(&str, &str); 10] = [
+    ("settling_time", "settling [s]"),
+    ("overshoot", "overshoot [m]"),
+    ("final_position_error", "final error [m]"),
+    ("max_abs_theta", "max abs(θ) [rad]"),
+    ("peak_abs_tau", "peak abs(τ) [N·m]"),
+    ("rms_tau", "RMS τ [N·m]"),
+    ("control_energy", "∫τ² dt [N²·m²·s]"),
+    ("time_to_upright", "upright [s]"),
+    ("fell", "fell"),
+    ("fall_time", "fall time [s]"),
+];
+
+/// The kinds named by `--controllers`.
+fn kinds(spec: &str) -> Result<Vec<&'static str>, BadInput> {
+    let all = closed_loop_kinds();
+    if spec.trim() == "all" {
+        return Ok(all);
+    }
+    let mut out: Vec<&'static str> = Vec::new();
+    for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some(k) = all.iter().copied().find(|k| *k == name) else {
+            return Err(BadInput(format!(
+                "--controllers: unknown or open-loop kind `{name}`; allowed: all, {}",
+                all.join(", ")
+            )));
+        };
+        if out.contains(&k) {
+            return Err(BadInput(format!("--controllers: `{name}` is listed twice")));
+        }
+        out.push(k);
+    }
+    if out.is_empty() {
+        return Err(BadInput("--controllers: name at least one controller kind (or `all`)".into()));
+    }
+    Ok(out)
+}
+
+/// The rank order of two summaries (see [`AFTER_HELP`]): `Less` is better.
+#[must_use]
+pub fn rank_order(a: &Summary, b: &Summary) -> Ordering {
+    let key = |s: &Summary| match (s.fall_time, s.settling_time) {
+        // Fallen: last; the later the fall, the better.
+        (Some(t), _) => (2, -t, 0.0),
+        (None, Some(t)) => (0, t, s.control_energy),
+        (None, None) => (1, s.final_position_error, s.control_energy),
+    };
+    let (ka, kb) = (key(a), key(b));
+    ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(ka.2.total_cmp(&kb.2))
+}
+
+/// One row of comparison.json: `rank`, `controller`, then the metrics under summary.json's names.
+fn row_json(rank: usize, s: &Summary) -> Value {
+    let full = serde_json::to_value(s).unwrap_or(Value::Null);
+    let mut row = serde_json::Map::new();
+    row.insert("rank".into(), json!(rank));
+    row.insert("controller".into(), json!(s.controller));
+    for (k, _) in COLUMNS {
+        row.insert(k.into(), full.get(k).cloned().unwrap_or(Value::Null));
+    }
+    row.insert("final_state".into(), full.get("final_state").cloned().unwrap_or(Value::Null));
+    Value::Object(row)
+}
+
+fn csv_cell(v: &Value) -> String {
+    match v {
+        Value::Null => String::new(),
+        Value::Number(n) => n.to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// comparison.csv: `rank,controller,<metrics>`; empty cells for "none" (not settled, no fall).
+fn csv(rows: &[Value]) -> String {
+    let mut out = String::from("rank,controller");
+    for (k, _) in COLUMNS {
+        out.push(',');
+        out.push_str(k);
+    }
+    out.push('\n');
+    for r in rows {
+        let mut cells = vec![csv_cell(&r["rank"]), csv_cell(&r["controller"])];
+        cells.extend(COLUMNS.iter().map(|(k, _)| csv_cell(&r[*k])));
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn num(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "—".to_string(), |x| format!("{x:.digits$}"))
+}
+
+/// The Markdown table printed on standard output.
+#[must_use]
+pub fn markdown(ranked: &[&Summary]) -> String {
+    let mut out = String::from("| rank | controller |");
+    for (_, h) in COLUMNS.iter().take(8) {
+        let _ = write!(out, " {h} |");
+    }
+    out.push_str(" fell |\n| ---: | --- |");
+    out.push_str(&" ---: |".repeat(8));
+    out.push_str(" --- |\n");
+    for (i, s) in ranked.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {} | {} |",
+            i + 1,
+            s.controller,
+            num(s.settling_time, 3),
+            num(Some(s.overshoot), 3),
+            num(Some(s.final_position_error), 4),
+            num(Some(s.max_abs_theta), 3),
+            num(Some(s.peak_abs_tau), 3),
+            num(Some(s.rms_tau), 4),
+            s.control_energy,
+            num(s.time_to_upright, 3),
+            s.fall_time.map_or_else(|| "no".to_string(), |t| format!("**yes, at {t:.3} s**")),
+        );
+    }
+    out
+}
+
+/// `twip compare`.
+pub fn run(a: CompareArgs) -> Result<()> {
+    let set = &a.scenario_args.set;
+    // The file as written must be a valid scenario (errors carry its own lines and keys); the
+    // overrides are for the compared kinds, so they are checked per kind below.
+    Scenario::from_file(&a.scenario, &[])?;
+    let kinds = kinds(&a.controllers)?;
+    let scenarios = kinds
+        .iter()
+        .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
+        .collect::<Result<Vec<_>, _>>()?;
+    // One thread per controller; results in the order of `kinds`.
+    let runs: Vec<Run> = std::thread::scope(|scope| {
+        let handles: Vec<_> =
+            scenarios.iter().map(|sc| scope.spawn(move || run_scenario(sc, true))).collect();
+        handles
+            .into_iter()
+            .zip(&scenarios)
+            .map(|(h, sc)| {
+                let res =
+                    h.join().map_err(|_| anyhow::anyhow!("the {} run panicked", sc.controller.kind()))?;
+                res.map_err(|e| {
+                    anyhow::Error::new(BadInput(format!(
+                        "{}: controller {}: the simulation could not be completed: {e}",
+                        sc.origin,
+                        sc.controller.kind()
+                    )))
+                })
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+
+    let dir = a.out.clone().unwrap_or_else(|| {
+        let stem = a.scenario.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+        PathBuf::from("out").join(format!("compare-{stem}"))
+    });
+    ensure_dir(&dir)?;
+    // Per-controller directories in parallel too (drawing the figures dominates).
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = scenarios
+            .iter()
+            .zip(&runs)
+            .map(|(sc, run)| {
+                let sub = dir.join(sc.controller.kind());
+                scope.spawn(move || -> Result<()> {
+                    write_run(&sub, sc, run).with_context(|| format!("writing {}", sub.display()))?;
+                    figures::write_scenario(&sub, sc)?;
+                    if !a.no_plots {
+                        figures::write_figures(&sub, sc, run)?;
+                    }
+                    Ok(())
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .try_for_each(|h| h.join().map_err(|_| anyhow::anyhow!("writing a run directory panicked"))?)
+    })?;
+
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by(|&i, &j| rank_order(&runs[i].summary, &runs[j].summary));
+    let ranked: Vec<&Summary> = order.iter().map(|&i| &runs[i].summary).collect();
+    let rows: Vec<Value> = ranked.iter().enumerate().map(|(i, s)| row_json(i + 1, s)).collect();
+    let mut text = serde_json::to_string_pretty(&rows)?;
+    text.push('\n');
+    write_atomic(&dir.join("comparison.json"), text.as_bytes())?;
+    write_atomic(&dir.join("comparison.csv"), csv(&rows).as_bytes())?;
+    if !a.no_plots {
+        write_overlay(&dir, &scenarios, &runs, &order)?;
+    }
+
+    let name = scenarios.first().map_or_else(String::new, |s| s.name.clone());
+    println!("## {name}\n");
+    print!("{}", markdown(&ranked));
+    println!("\nresults in: {}", dir.display());
+    Ok(())
+}
+
+/// `comparison.png/.svg`: every run in the response layout, in rank order.
+fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usize]) -> Result<()> {
+    let series: Vec<(&str, &twip_sim::trajectory::Trajectory)> = order
+        .iter()
+        .filter_map(|&i| Some((scenarios.get(i)?.controller.kind(), runs.get(i)?.trajectory.as_ref()?)))
+        .collect();
+    let (Some(first), Some(run)) = (order.first().and_then(|&i| scenarios.get(i)), runs.first()) else {
+        return Ok(());
+    };
+    let fell: Vec<&str> = order
+        .iter()
+        .filter_map(|&i| runs.get(i).filter(|r| r.summary.fell).and(scenarios.get(i)))
+        .map(|s| s.controller.kind())
+        .collect();
+    let mut subtitle = format!("{} controllers, each with its own defaults", series.len());
+    if !fell.is_empty() {
+        subtitle.push_str(&format!(" · fell: {}", fell.join(", ")));
+    }
+    let meta = Meta { title: first.name.clone(), subtitle, target: Some(run.summary.target) };
+    plot::overlay(&series, &meta)?.save_pair(dir, "comparison").context("the comparison figure")?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinds_are_checked() {
+        assert!(kinds("all").unwrap().contains(&"robust"));
+        assert!(!kinds("all").unwrap().contains(&"open_loop"));
+        assert_eq!(kinds(" lqr , pid ").unwrap(), vec!["lqr", "pid"]);
+        assert!(kinds("open_loop").unwrap_err().0.contains("allowed"));
+        assert!(kinds("lqr,lqr").unwrap_err().0.contains("twice"));
+        assert!(kinds(",").is_err());
+    }
+}

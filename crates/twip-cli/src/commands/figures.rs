@@ -1,0 +1,194 @@
+//! The figures, animation and stored scenario of one run directory (used by `simulate` and the
+//! default run): what to write, with which titles. The drawing itself is in `crate::plot`.
+
+use crate::output::write_atomic;
+use crate::plot::{self, Meta, robot};
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use twip_core::fuzzy::{Defuzzifier, Mamdani};
+use twip_sim::controllers::ControllerConfig;
+use twip_sim::{Run, Scenario};
+
+/// A number in its shortest exact form (`20`, `0.3`, `1.34e-2` stays `0.0134`).
+fn n(v: f64) -> String {
+    format!("{v}")
+}
+
+/// One line of the controller's gains and the plant's parameters.
+#[must_use]
+pub fn subtitle(sc: &Scenario) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let fuzzy = |f: &twip_core::fuzzy::FuzzyBalanceConfig<f64>| {
+        format!("fuzzy E = {} rad, DE = {} rad/s, U = {} N·m", n(f.e_scale), n(f.de_scale), n(f.u_scale))
+    };
+    match &sc.controller {
+        ControllerConfig::Cascade { config: c, kind, .. } => {
+            let rho = match &c.adapt {
+                Some(a) => format!("ρ̂(0) = {} (γ = {})", n(a.rho0), n(a.gamma)),
+                None => format!("ρ = {}", n(c.rho)),
+            };
+            parts.push(format!(
+                "{kind}: Λ11 = {}, K11 = {}, N = {}, {rho}, ε = {}, θmax = {} rad",
+                n(c.lambda),
+                n(c.k),
+                n(c.time_scale),
+                n(c.eps),
+                n(c.theta_max)
+            ));
+            parts.push(fuzzy(&c.fuzzy));
+        }
+        ControllerConfig::Robust { config: c, fuzzy: f, .. } => {
+            let g = &c.gains;
+            parts.push(format!(
+                "robust ({:?}): Λ = diag({}, {}), K = diag({}, {}), ρ = {}, ε = {}",
+                c.mode,
+                n(g.lambda[0]),
+                n(g.lambda[1]),
+                n(g.k[0]),
+                n(g.k[1]),
+                n(g.rho),
+                n(g.eps)
+            ));
+            parts.push(fuzzy(f));
+        }
+        ControllerConfig::Fuzzy(f) => {
+            parts.push(format!("fuzzy balance: {}", fuzzy(f).trim_start_matches("fuzzy ")))
+        }
+        #[allow(unreachable_patterns)]
+        other => parts.push(format!("controller: {}", other.kind())),
+    }
+    let p = &sc.params;
+    parts.push(format!(
+        "plant Mp = {} kg, Jp = {} kg·m², Mw = {} kg, l = {} m, r = {} m",
+        n(p.body_mass),
+        n(p.body_inertia),
+        n(p.wheel_mass),
+        n(p.com_distance),
+        n(p.wheel_radius)
+    ));
+    if !sc.overrides.is_empty() {
+        parts.push(format!("--set {}", sc.overrides.join(" --set ")));
+    }
+    parts.join(" · ")
+}
+
+/// The figures' metadata for a run.
+#[must_use]
+pub fn meta(sc: &Scenario, run: &Run) -> Meta {
+    let mut subtitle = subtitle(sc);
+    if let Some(t) = run.summary.fall_time {
+        subtitle.push_str(&format!(" · FELL at t = {t:.3} s"));
+    }
+    Meta { title: sc.name.clone(), subtitle, target: Some(run.summary.target) }
+}
+
+/// Writes `dir/scenario.toml`: the scenario file as read, with the `--set` overrides as comments.
+pub fn write_scenario(dir: &Path, sc: &Scenario) -> Result<PathBuf> {
+    let mut text = String::new();
+    text.push_str(&format!("# Scenario of this run, from {}.\n", sc.origin));
+    if !sc.overrides.is_empty() {
+        text.push_str("# Applied on top with --set:\n");
+        for o in &sc.overrides {
+            text.push_str(&format!("#   {o}\n"));
+        }
+    }
+    text.push_str(&sc.text);
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    let path = dir.join("scenario.toml");
+    write_atomic(&path, text.as_bytes())?;
+    Ok(path)
+}
+
+/// Writes `response.{png,svg}` and, when the controller reports internal signals,
+/// `internals.{png,svg}` into `dir`; returns the files written.
+pub fn write_figures(dir: &Path, sc: &Scenario, run: &Run) -> Result<Vec<PathBuf>> {
+    let Some(tr) = &run.trajectory else { return Ok(Vec::new()) };
+    let meta = meta(sc, run);
+    let mut out = Vec::new();
+    out.extend(plot::response(tr, &meta)?.save_pair(dir, "response").context("the response figure")?);
+    if let Some(fig) = plot::internals(tr, &meta)? {
+        out.extend(fig.save_pair(dir, "internals").context("the internals figure")?);
+    }
+    Ok(out)
+}
+
+/// The animation of a run with the scenario's geometry.
+#[must_use]
+pub fn animation(sc: &Scenario, run: &Run) -> Option<robot::Animation> {
+    let tr = run.trajectory.as_ref()?;
+    let mut a = robot::Animation::new(tr.column("t")?, tr.column("x")?, tr.column("theta")?);
+    a.x_ref = tr.column("x_ref");
+    a.target = Some(run.summary.target);
+    a.wheel_radius = sc.params.wheel_radius;
+    a.com_distance = sc.params.com_distance;
+    a.title = sc.name.clone();
+    Some(a)
+}
+
+/// Writes `dir/robot.gif` (real time, 25 fps); returns its path (`None` without a trajectory).
+pub fn write_animation(dir: &Path, sc: &Scenario, run: &Run) -> Result<Option<PathBuf>> {
+    let Some(a) = animation(sc, run) else { return Ok(None) };
+    let path = dir.join("robot.gif");
+    write_atomic(&path, &robot::gif(&a)?).context("writing the animation")?;
+    Ok(Some(path))
+}
+
+/// Prints where the figures, the animation and the report went.
+pub fn print_outputs(plots: &[PathBuf], gif: Option<&Path>, report: Option<&Path>) {
+    let pngs: Vec<String> = plots
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| p.display().to_string())
+        .collect();
+    if !pngs.is_empty() {
+        println!("figures:      {} (and .svg)", pngs.join(", "));
+    }
+    if let Some(g) = gif {
+        println!("animation:    {}", g.display());
+    }
+    if let Some(r) = report {
+        println!("report:       {} (self-contained; open it in a browser)", r.display());
+    }
+}
+
+/// The Table 1 control surface `u_n(e_n, de_n)` on an `n × n` grid over `[-1, 1]²` as a heatmap
+/// with contours, the rule grid (the sets' peaks at 0, ±0.5, ±1) drawn as thin dashed lines.
+pub fn fuzzy_surface(n: usize, d: Defuzzifier, method: &str) -> Result<plot::Figure> {
+    let engine = Mamdani::<f64, 5>::table1();
+    let at = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
+    let xs: Vec<f64> = (0..n).map(at).collect();
+    let values: Vec<f64> = xs
+        .iter()
+        .flat_map(|&de| xs.iter().map(move |&e| (e, de)))
+        .map(|(e, de)| engine.evaluate(e, de, d))
+        .collect();
+    let rules = vec![-1.0, -0.5, 0.0, 0.5, 1.0];
+    plot::heatmap(plot::Heatmap {
+        title: "Table 1 fuzzy control surface".into(),
+        subtitle: format!(
+            "Mamdani, five sets per input, {method} defuzzification, {n} × {n} grid · dashed: the rule grid (set peaks) · contours every 0.2"
+        ),
+        x_label: "tilt error e_n (normalized)".into(),
+        y_label: "tilt-rate error de_n (normalized)".into(),
+        value_label: "output u_n (normalized)".into(),
+        contours: contour_levels(&values),
+        xs: xs.clone(),
+        ys: xs,
+        values,
+        scale: plot::Scale::Continuous,
+        guides_x: rules.clone(),
+        guides_y: rules,
+    })
+}
+
+/// Contours every 0.2 inside the surface's range.
+fn contour_levels(values: &[f64]) -> Vec<f64> {
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    (-9..=9)
+        .map(|k| k as f64 * 0.2)
+        .map(|v| if v.abs() < 1e-12 { 0.0 } else { v })
+        .filter(|&v| v > lo && v < hi)
+        .collect()
+}

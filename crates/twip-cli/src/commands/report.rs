@@ -1,0 +1,550 @@
+//! `twip report DIR`: one self-contained HTML page for a run, comparison or sweep directory.
+//!
+//! Everything is inline: the style sheet, the figures and the animation (as `data:` URIs), and a
+//! tiny script that counts the images that decoded. A Content-Security-Policy forbids every
+//! network request, so the page shows the same offline, from a mail attachment or years later.
+//! Whatever subset of files the directory has is shown; missing parts are simply left out.
+
+use crate::BadInput;
+use crate::cli::ReportArgs;
+use crate::output::write_atomic;
+use anyhow::{Context, Result};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// `twip report`.
+pub fn run(a: ReportArgs) -> Result<()> {
+    let out = a.out.clone().unwrap_or_else(|| a.dir.join("report.html"));
+    let path = write(&a.dir, &out)?;
+    println!("report:       {} (self-contained; open it in a browser)", path.display());
+    Ok(())
+}
+
+/// Writes the report of `dir` to `out`; returns `out`.
+pub fn write(dir: &Path, out: &Path) -> Result<PathBuf> {
+    if !dir.is_dir() {
+        return Err(BadInput(format!(
+            "{}: not a directory (expected a twip output directory)",
+            dir.display()
+        ))
+        .into());
+    }
+    let html = render(dir, out)?;
+    write_atomic(out, html.as_bytes()).with_context(|| format!("writing the report {}", out.display()))?;
+    Ok(out.to_path_buf())
+}
+
+/// Standard base64 (RFC 4648, with padding).
+#[must_use]
+pub fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        s.push(A[(n >> 18) as usize & 63] as char);
+        s.push(A[(n >> 12) as usize & 63] as char);
+        s.push(if c.len() > 1 { A[(n >> 6) as usize & 63] as char } else { '=' });
+        s.push(if c.len() > 2 { A[n as usize & 63] as char } else { '=' });
+    }
+    s
+}
+
+/// Escapes text for HTML content and attribute values.
+#[must_use]
+pub fn escape(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for ch in s.chars() {
+        match ch {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&#39;"),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+/// A number for a table: integers as integers, others with six significant digits.
+#[must_use]
+pub fn number(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == v.trunc() && v.abs() < 1e15 {
+        return format!("{v:.0}");
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+        if s == "-0" { "0".into() } else { s }
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+fn cell(v: &Value) -> String {
+    match v {
+        Value::Null => "—".into(),
+        Value::Bool(b) => (if *b { "yes" } else { "no" }).into(),
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), number),
+        Value::String(s) => escape(s),
+        other => escape(&other.to_string()),
+    }
+}
+
+/// Units of the known summary keys.
+fn unit(key: &str) -> &'static str {
+    match key {
+        "fall_time" | "duration" | "settling_time" | "time_to_upright" => "s",
+        "target" | "overshoot" | "final_position_error" | "final_state.x" => "m",
+        "max_abs_theta" | "final_state.theta" => "rad",
+        "final_state.x_dot" => "m/s",
+        "final_state.theta_dot" => "rad/s",
+        "peak_abs_tau" | "rms_tau" => "N·m",
+        "control_energy" => "N²·m²·s",
+        _ => "",
+    }
+}
+
+/// Flattens nested objects into `a.b` keys (sorted, as serde_json keeps them).
+fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
+    match v {
+        Value::Object(m) => {
+            for (k, v) in m {
+                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                flatten(&key, v, out);
+            }
+        }
+        other => out.push((prefix.to_string(), other.clone())),
+    }
+}
+
+/// Keys shown in the header instead of the metrics table.
+const PROVENANCE: [&str; 5] = ["name", "command", "twip_version", "overrides", "scenario"];
+
+fn read_json(path: &Path) -> Option<Result<Value, String>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    Some(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display())))
+}
+
+/// The files of `dir` with extension `ext`: the response figure first, then the internals, then
+/// the rest by name.
+fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let rank = |p: &PathBuf| match p.file_stem().and_then(|s| s.to_str()) {
+        Some("response") => 0,
+        Some("internals") => 1,
+        _ => 2,
+    };
+    v.sort_by(|a, b| rank(a).cmp(&rank(b)).then_with(|| a.cmp(b)));
+    v
+}
+
+fn subdirs(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| rd.flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect())
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Width and height from a PNG's IHDR or a GIF's logical screen descriptor.
+fn image_size(bytes: &[u8]) -> Option<(u32, u32)> {
+    if bytes.len() >= 24 && bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+        let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+        return Some((be(16), be(20)));
+    }
+    if bytes.len() >= 10 && (bytes.starts_with(b"GIF89a") || bytes.starts_with(b"GIF87a")) {
+        let le = |i: usize| u32::from(u16::from_le_bytes([bytes[i], bytes[i + 1]]));
+        return Some((le(6), le(8)));
+    }
+    None
+}
+
+fn name_of(p: &Path) -> String {
+    p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// An inline `<figure>` of an image file, or a note when it cannot be read.
+fn figure(html: &mut String, path: &Path, label: &str, out: &Path) {
+    if path == out {
+        return;
+    }
+    let mime = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
+        "image/gif"
+    } else {
+        "image/png"
+    };
+    match std::fs::read(path) {
+        Ok(bytes) if image_size(&bytes).is_some() => {
+            let (w, h) = image_size(&bytes).unwrap_or((0, 0));
+            let _ = writeln!(
+                html,
+                "<figure><img src=\"data:{mime};base64,{}\" width=\"{w}\" height=\"{h}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                base64(&bytes),
+                escape(label),
+                escape(label)
+            );
+        }
+        Ok(_) => {
+            let _ =
+                writeln!(html, "<p class=\"note\">{}: not a PNG or GIF image; left out.</p>", escape(label));
+        }
+        Err(e) => {
+            let _ = writeln!(
+                html,
+                "<p class=\"note\">{}: cannot be read ({}).</p>",
+                escape(label),
+                escape(&e.to_string())
+            );
+        }
+    }
+}
+
+/// The order of the known metrics in the table (others follow by name).
+const METRIC_ORDER: [&str; 13] = [
+    "controller",
+    "fell",
+    "fall_time",
+    "duration",
+    "target",
+    "settling_time",
+    "overshoot",
+    "final_position_error",
+    "max_abs_theta",
+    "peak_abs_tau",
+    "rms_tau",
+    "control_energy",
+    "time_to_upright",
+];
+
+fn metrics_table(html: &mut String, summary: &Value) {
+    let mut rows = Vec::new();
+    flatten("", summary, &mut rows);
+    rows.retain(|(k, _)| !PROVENANCE.contains(&k.as_str()));
+    let rank = |k: &str| METRIC_ORDER.iter().position(|m| *m == k).unwrap_or(METRIC_ORDER.len());
+    rows.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)).then_with(|| a.0.cmp(&b.0)));
+    if rows.is_empty() {
+        return;
+    }
+    html.push_str("<table class=\"metrics\"><thead><tr><th>metric</th><th>value</th><th>unit</th></tr></thead><tbody>\n");
+    for (k, v) in rows {
+        let _ = writeln!(
+            html,
+            "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td></tr>",
+            escape(&k),
+            cell(&v),
+            unit(&k)
+        );
+    }
+    html.push_str("</tbody></table>\n");
+}
+
+/// A table of JSON objects: columns in order of first appearance (`controller` first).
+fn object_table(html: &mut String, rows: &[Value]) {
+    let mut cols: Vec<String> = Vec::new();
+    let mut flat_rows = Vec::new();
+    for r in rows {
+        let mut f = Vec::new();
+        flatten("", r, &mut f);
+        for (k, _) in &f {
+            if !cols.contains(k) {
+                cols.push(k.clone());
+            }
+        }
+        flat_rows.push(f);
+    }
+    if let Some(i) = cols.iter().position(|c| c == "controller") {
+        let c = cols.remove(i);
+        cols.insert(0, c);
+    }
+    html.push_str("<table class=\"wide\"><thead><tr>");
+    for c in &cols {
+        let u = unit(c);
+        let _ = write!(
+            html,
+            "<th>{}{}</th>",
+            escape(c),
+            if u.is_empty() { String::new() } else { format!(" [{u}]") }
+        );
+    }
+    html.push_str("</tr></thead><tbody>\n");
+    for f in &flat_rows {
+        html.push_str("<tr>");
+        for c in &cols {
+            let v = f.iter().find(|(k, _)| k == c).map_or_else(|| "".to_string(), |(_, v)| cell(v));
+            let _ = write!(html, "<td class=\"num\">{v}</td>");
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</tbody></table>\n");
+}
+
+fn csv_preview(html: &mut String, path: &Path, max_rows: usize) {
+    let Ok(text) = std::fs::read_to_string(path) else { return };
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let Some(header) = lines.next() else { return };
+    let rows: Vec<&str> = lines.collect();
+    let _ = writeln!(
+        html,
+        "<p>{}: {} rows{}.</p>",
+        escape(&name_of(path)),
+        rows.len(),
+        if rows.len() > max_rows { format!(", the first {max_rows} shown") } else { String::new() }
+    );
+    html.push_str("<div class=\"scroll\"><table class=\"wide\"><thead><tr>");
+    for c in header.split(',') {
+        let _ = write!(html, "<th>{}</th>", escape(c.trim()));
+    }
+    html.push_str("</tr></thead><tbody>\n");
+    for r in rows.iter().take(max_rows) {
+        html.push_str("<tr>");
+        for v in r.split(',') {
+            let v = v.trim();
+            let shown = v.parse::<f64>().map_or_else(|_| escape(v), number);
+            let _ = write!(html, "<td class=\"num\">{shown}</td>");
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</tbody></table></div>\n");
+}
+
+const STYLE: &str = "
+body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;margin:0 auto;max-width:1240px;padding:0 20px 40px;color:#222;background:#fff;line-height:1.45}
+header{border-bottom:1px solid #ccc;margin-bottom:8px}
+h1{font-size:1.6em;margin:24px 0 4px}
+h2{font-size:1.25em;margin:28px 0 8px;border-bottom:1px solid #eee;padding-bottom:4px}
+h3{font-size:1.05em;margin:18px 0 6px}
+.meta{color:#555;margin:4px 0 14px}
+code,pre{font-family:ui-monospace,'DejaVu Sans Mono',Menlo,Consolas,monospace;font-size:0.92em}
+pre{background:#f6f6f6;border:1px solid #e2e2e2;padding:10px 12px;overflow:auto}
+table{border-collapse:collapse;margin:6px 0 12px}
+th,td{border:1px solid #d8d8d8;padding:3px 10px;text-align:left}
+th{background:#f2f2f2}
+td.num{font-variant-numeric:tabular-nums;text-align:right}
+.scroll{overflow:auto;max-height:460px}
+figure{margin:12px 0 22px}
+figure img{max-width:100%;height:auto;border:1px solid #e6e6e6}
+figcaption{color:#555;font-size:0.9em}
+nav a{margin-right:14px}
+.note{color:#8a4b00}
+footer{color:#777;font-size:0.85em;border-top:1px solid #ddd;margin-top:30px;padding-top:8px}
+";
+
+/// Counts the images that decoded and the script errors, into `#twip-check` (shown in the
+/// footer; the browser test reads it).
+const SCRIPT: &str = "
+(function(){var errors=0;window.addEventListener('error',function(){errors++;},true);
+window.addEventListener('load',function(){var im=document.images,ok=0;
+for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0){ok++;}}
+var m=document.getElementById('twip-check');m.setAttribute('data-images',String(im.length));
+m.setAttribute('data-loaded',String(ok));m.setAttribute('data-errors',String(errors));
+m.textContent=ok+' of '+im.length+' images shown.';});})();
+";
+
+/// The report's HTML for `dir` (the report file itself, `out`, is skipped if it is inside).
+pub fn render(dir: &Path, out: &Path) -> Result<String> {
+    let summary = read_json(&dir.join("summary.json"));
+    let comparison = read_json(&dir.join("comparison.json"));
+    let scenario = std::fs::read_to_string(dir.join("scenario.toml")).ok();
+    let runs_csv = dir.join("runs.csv");
+    let summary_ok = summary.as_ref().and_then(|s| s.as_ref().ok());
+    let is_sweep = summary_ok.is_some_and(|s| s.get("success_rate").is_some());
+    let kind = if comparison.is_some() {
+        "comparison"
+    } else if is_sweep {
+        "sweep"
+    } else {
+        "run"
+    };
+    let get = |k: &str| summary_ok.and_then(|s| s.get(k)).and_then(Value::as_str).map(str::to_string);
+    let title = get("name").unwrap_or_else(|| {
+        let n = dir.canonicalize().ok().as_deref().map(name_of).unwrap_or_default();
+        if n.is_empty() { dir.display().to_string() } else { n }
+    });
+
+    let mut body = String::new();
+    let mut nav: Vec<(&str, &str)> = Vec::new();
+    let _ = writeln!(body, "<header><h1>{}</h1>", escape(&title));
+    let mut meta =
+        vec![format!("twip {} report of <code>{}</code>", kind, escape(&dir.display().to_string()))];
+    if let Some(v) = get("scenario") {
+        meta.push(format!("scenario <code>{}</code>", escape(&v)));
+    }
+    if let Some(v) = get("twip_version") {
+        meta.push(format!("written by twip {}", escape(&v)));
+    }
+    if let Some(c) = get("command") {
+        meta.push(format!("command: <code>{}</code>", escape(&c)));
+    }
+    let _ = writeln!(body, "<p class=\"meta\">{}</p>", meta.join(" · "));
+    if let Some(ov) =
+        summary_ok.and_then(|s| s.get("overrides")).and_then(Value::as_array).filter(|a| !a.is_empty())
+    {
+        let list: Vec<String> =
+            ov.iter().map(|v| format!("<code>--set {}</code>", escape(v.as_str().unwrap_or("")))).collect();
+        let _ = writeln!(body, "<p class=\"meta\">overrides: {}</p>", list.join(" "));
+    }
+    body.push_str("<!--NAV--></header>\n");
+
+    match &summary {
+        Some(Ok(s)) => {
+            nav.push(("summary", if is_sweep { "Sweep summary" } else { "Metrics" }));
+            let _ = writeln!(
+                body,
+                "<section id=\"summary\"><h2>{}</h2>",
+                if is_sweep { "Sweep summary" } else { "Metrics" }
+            );
+            metrics_table(&mut body, s);
+            body.push_str("</section>\n");
+        }
+        Some(Err(e)) => {
+            let _ = writeln!(body, "<p class=\"note\">summary.json could not be read: {}</p>", escape(e));
+        }
+        None => {}
+    }
+    match &comparison {
+        Some(Ok(Value::Array(rows))) => {
+            nav.push(("comparison", "Comparison"));
+            body.push_str("<section id=\"comparison\"><h2>Comparison</h2>\n");
+            object_table(&mut body, rows);
+            body.push_str("</section>\n");
+        }
+        Some(Ok(_)) => {
+            body.push_str("<p class=\"note\">comparison.json is not a list of rows; left out.</p>\n")
+        }
+        Some(Err(e)) => {
+            let _ = writeln!(body, "<p class=\"note\">comparison.json could not be read: {}</p>", escape(e));
+        }
+        None => {}
+    }
+    if runs_csv.is_file() {
+        nav.push(("runs", "Runs"));
+        body.push_str("<section id=\"runs\"><h2>Runs</h2>\n");
+        csv_preview(&mut body, &runs_csv, 20);
+        body.push_str("</section>\n");
+    }
+
+    let pngs = files(dir, "png");
+    let gifs = files(dir, "gif");
+    let subs: Vec<(PathBuf, Vec<PathBuf>, Vec<PathBuf>)> = subdirs(dir)
+        .into_iter()
+        .map(|d| {
+            let (p, g) = (files(&d, "png"), files(&d, "gif"));
+            (d, p, g)
+        })
+        .filter(|(_, p, g)| !p.is_empty() || !g.is_empty())
+        .collect();
+    if !pngs.is_empty() || !subs.is_empty() {
+        nav.push(("figures", "Figures"));
+        body.push_str("<section id=\"figures\"><h2>Figures</h2>\n");
+        for p in &pngs {
+            figure(&mut body, p, &name_of(p), out);
+        }
+        for (d, p, g) in &subs {
+            let _ = writeln!(body, "<h3>{}</h3>", escape(&name_of(d)));
+            for f in p.iter().chain(g) {
+                figure(&mut body, f, &format!("{}/{}", name_of(d), name_of(f)), out);
+            }
+        }
+        body.push_str("</section>\n");
+    }
+    if !gifs.is_empty() {
+        nav.push(("animation", "Animation"));
+        body.push_str("<section id=\"animation\"><h2>Animation</h2>\n");
+        for g in &gifs {
+            figure(&mut body, g, &name_of(g), out);
+        }
+        body.push_str("</section>\n");
+    }
+    if let Some(text) = &scenario {
+        nav.push(("scenario", "Scenario"));
+        let _ =
+            writeln!(body, "<section id=\"scenario\"><h2>Scenario</h2><pre>{}</pre></section>", escape(text));
+    }
+    if nav.is_empty() {
+        body.push_str("<p class=\"note\">This directory has none of the files twip writes (summary.json, comparison.json, runs.csv, figures, scenario.toml).</p>\n");
+    }
+    let nav_html = if nav.len() > 1 {
+        let links: Vec<String> = nav.iter().map(|(id, t)| format!("<a href=\"#{id}\">{t}</a>")).collect();
+        format!("<nav>{}</nav>", links.join(""))
+    } else {
+        String::new()
+    };
+    let body = body.replacen("<!--NAV-->", &nav_html, 1);
+
+    let mut html = String::with_capacity(body.len() + 4096);
+    html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    html.push_str("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n");
+    html.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    let _ = writeln!(html, "<title>twip: {}</title>", escape(&title));
+    let _ = writeln!(html, "<style>{STYLE}</style>\n<script>{SCRIPT}</script>\n</head>\n<body>");
+    html.push_str(&body);
+    let _ = writeln!(
+        html,
+        "<footer>Report by twip {} · self-contained: no network requests · <span id=\"twip-check\"></span></footer>\n</body>\n</html>",
+        env!("CARGO_PKG_VERSION")
+    );
+    Ok(html)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc4648_vectors() {
+        for (i, o) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(i.as_bytes()), o);
+        }
+        assert_eq!(base64(&[0xff, 0xfe, 0x00]), "//4A");
+    }
+
+    #[test]
+    fn numbers_and_escapes() {
+        assert_eq!(number(20.0), "20");
+        assert_eq!(number(0.12668009030994573), "0.12668");
+        assert_eq!(number(12.167), "12.167");
+        assert_eq!(number(6.576797616197894e-5), "6.5768e-5");
+        assert_eq!(escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+    }
+
+    #[test]
+    fn an_empty_directory_gives_a_page_that_says_so() {
+        let dir = std::env::temp_dir().join(format!("twip-report-unit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let html = render(&dir, &dir.join("report.html")).unwrap();
+        assert!(html.contains("none of the files twip writes"));
+        std::fs::write(dir.join("summary.json"), "{not json").unwrap();
+        std::fs::write(
+            dir.join("comparison.json"),
+            "[{\"controller\":\"a\",\"rms_tau\":0.5},{\"controller\":\"b\",\"x\":1}]",
+        )
+        .unwrap();
+        let html = render(&dir, &dir.join("report.html")).unwrap();
+        assert!(html.contains("summary.json could not be read"));
+        assert!(html.contains("<th>controller</th><th>rms_tau [N·m]</th><th>x</th>"), "{html}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
