@@ -70,10 +70,12 @@ impl Scenario {
         Self::load(&text, &origin, path.parent(), overrides)
     }
 
-    /// Validates a scenario given as TOML text; `origin` names it in errors. Relative paths inside
-    /// it (torque files) resolve against the current directory.
+    /// Validates a scenario given as TOML text; `origin` names it in errors and, when it is a
+    /// path, relative paths inside the scenario (torque files) resolve against its directory, as
+    /// with [`Scenario::from_file`] (otherwise against the current directory).
     pub fn from_toml_str(text: &str, origin: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
-        Self::load(text, origin, None, overrides)
+        let dir = Path::new(origin).parent().filter(|d| !d.as_os_str().is_empty());
+        Self::load(text, origin, dir, overrides)
     }
 
     /// The built-in default scenario (the paper's Fig. 4), with overrides.
