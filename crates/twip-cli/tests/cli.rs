@@ -14,7 +14,8 @@ fn every_shipped_scenario_runs() {
     assert!(scenarios.len() >= 4);
     for sc in scenarios {
         let dir = scratch("shipped");
-        let o = twip(&dir, &["simulate", sc.to_str().unwrap(), "--out", "res"]);
+        // Plots are tested in tests/plots.rs; here every scenario runs without them (fast in debug).
+        let o = twip(&dir, &["simulate", sc.to_str().unwrap(), "--out", "res", "--no-plots"]);
         assert!(o.status.success(), "{}: {}", sc.display(), stderr(&o));
         let csv = std::fs::read_to_string(dir.join("res/trajectory.csv")).unwrap();
         assert!(csv.starts_with("t,x,theta,x_dot,theta_dot,tau"), "{}", sc.display());

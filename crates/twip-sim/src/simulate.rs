@@ -159,6 +159,10 @@ pub fn simulate<C: Controller<f64>>(
                 .collect(),
         )
     });
+    if let Some(tr) = traj.as_mut() {
+        // One row per sample: samples() after the initial one, fewer if the robot falls.
+        tr.reserve_rows(usize::try_from(cfg.samples()).unwrap_or(0).saturating_add(1));
+    }
     let n_base = BASE_COLUMNS.len() + extra.len();
     let n_ctrl = n_base + names.len();
     let mut row = vec![0.0; n_ctrl + lyap_cols.len()];

@@ -16,6 +16,13 @@ impl Trajectory {
         Self { columns, data: Vec::new() }
     }
 
+    /// Makes room for `rows` more rows, so that recording a run of known length does not
+    /// reallocate (and copy) the table while it grows. Best effort: if that much memory cannot be
+    /// reserved up front, the table grows as rows arrive instead.
+    pub fn reserve_rows(&mut self, rows: usize) {
+        let _ = self.data.try_reserve(rows.saturating_mul(self.columns.len()));
+    }
+
     /// Column names.
     #[must_use]
     pub fn columns(&self) -> &[String] {

@@ -36,10 +36,10 @@ EXAMPLES:
 pub struct RoaArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Initial tilts a:b:n [rad]: n >= 1 evenly spaced values from a to b.
+    /// Initial tilts a:b:n (rad): n >= 1 evenly spaced values from a to b.
     #[arg(long, value_name = "a:b:n", allow_hyphen_values = true)]
     pub theta0: String,
-    /// Initial tilt rates a:b:n [rad/s].
+    /// Initial tilt rates a:b:n (rad/s).
     #[arg(long = "theta-dot0", value_name = "a:b:n", allow_hyphen_values = true)]
     pub theta_dot0: String,
     /// Controller kinds to compare, comma-separated (default: the scenario's own controller).
