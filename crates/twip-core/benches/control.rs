@@ -6,7 +6,9 @@
 //! ±0.15 rad, rates within ±1 rad/s, positions along the 10 m move of Fig. 4), so branches
 //! (robust-term boundary layer, fuzzy rule cells, saturations) vary as in a run. Gains of the
 //! LQR-type controllers come from `twip_core::design::lqr` on the paper's robot (any stabilizing
-//! gain costs the same). Run with `cargo bench -p twip-core --bench control`.
+//! gain costs the same). One more entry closes the Fig. 4 loop (cascade + one RK4 step per
+//! sample, chained), the floor under a simulated sample. Run with
+//! `cargo bench -p twip-core --bench control`.
 
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
 use std::hint::black_box;
@@ -22,6 +24,7 @@ use twip_core::control::spong::{AdaptiveBound, RobustGains};
 use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoConfig, local_model};
 use twip_core::design::lqr;
 use twip_core::fuzzy::FuzzyBalance;
+use twip_core::integrate::rk4_step;
 use twip_core::{Controller, Model, Params, Real, Reference, Setpoint, State, linearize};
 
 /// Number of pre-generated inputs (a power of two: the index wraps with a mask).
@@ -138,6 +141,30 @@ fn control(c: &mut Criterion) {
             TakagiSugeno::try_new(config).unwrap(),
             false,
         );
+    }
+    // The closed loop of Fig. 4 without the simulator around it: cascade step, then one RK4 step
+    // of the plant with the torque held, each sample starting from the previous state (restarted
+    // every 20 s). Its time per iteration is the floor under `twip_sim`'s fig4 run per sample.
+    {
+        let reference = Reference::<f64>::paper();
+        let mut c = AdaptiveRobustFuzzy::try_new(cascade, paper).unwrap();
+        let dt = 1e-3;
+        let (mut s, mut k) = (State::<f64>::upright(), 0u32);
+        g.bench_function("f64/closed_loop_sample(AdaptiveRobustFuzzy+rk4_step)", |b| {
+            b.iter(|| {
+                let t = f64::from(k) * dt;
+                let sp = reference.at(t);
+                let tau = c.control(t, dt, &s, &sp);
+                let sys = |_t: f64, x: &State<f64>| model.derivative(x, tau);
+                s = rk4_step(&sys, t, black_box(&s), dt);
+                k += 1;
+                if k == 20_000 {
+                    (s, k) = (State::upright(), 0);
+                    c.reset();
+                }
+                s
+            });
+        });
     }
     let pfl = pfl_model(&model);
     let fl = FeedbackLinearization::try_new(FeedbackLinearizationConfig { k: gain(&pfl.a, &pfl.b) }, paper)

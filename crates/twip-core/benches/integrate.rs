@@ -1,7 +1,8 @@
 //! One step of the plant: the derivative alone, one RK4 step and one semi-implicit Euler step of
 //! `h = 1 ms`, and one `dopri5_advance` over a 1 ms control period (the unit the simulator asks of
 //! the adaptive integrator; with the default tolerances it takes one to a few substeps), in
-//! `f64` and `f32`.
+//! `f64` and `f32`; and RK4 steps chained one after the other (`rk4_step_chained`: the latency of
+//! a step, which is what a simulation pays, against the throughput of independent steps).
 //!
 //! The torque is held during a step, as in the sampled-data loop. Each iteration starts from the
 //! next of 1024 pre-generated states (tilts within ±0.3 rad) and torques (±0.05 N·m). Run with
@@ -58,6 +59,16 @@ fn steps<T: Real>(group: &mut BenchmarkGroup<'_, WallTime>, ty: &str) {
             let (s, tau) = black_box(xs[k]);
             let sys = |_t: T, x: &State<T>| model.derivative(x, tau);
             euler_step(&sys, T::zero(), &s, h)
+        });
+    });
+    // Latency rather than throughput: each step starts from the previous one's result, as in a
+    // simulation (the unforced plant from a 0.1 rad tilt: a frictionless pendulum, bounded).
+    group.bench_function(format!("{ty}/rk4_step_chained"), |b| {
+        let sys = |_t: T, x: &State<T>| model.derivative(x, T::zero());
+        let mut s = State::new(T::zero(), T::of(0.1), T::zero(), T::zero());
+        b.iter(|| {
+            s = rk4_step(&sys, T::zero(), black_box(&s), h);
+            s
         });
     });
     // f32 cannot meet the default 1e-9 relative tolerance; give it one it can.

@@ -44,7 +44,8 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let engine = Mamdani::<f64, 5>::table1();
-    let outputs: Vec<f64> = inputs.iter().map(|&(e, de)| engine.evaluate(e, de, Defuzzifier::Centroid)).collect();
+    let outputs: Vec<f64> =
+        inputs.iter().map(|&(e, de)| engine.evaluate(e, de, Defuzzifier::Centroid)).collect();
     let mut per_eval = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         let t0 = Instant::now();

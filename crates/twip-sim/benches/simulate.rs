@@ -19,8 +19,7 @@ use twip_sim::study::{Shard, SweepSpec, run_sweep};
 const FIG4: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/fig4.toml");
 
 /// The parameters a Monte Carlo sweep varies by ±30 % (those of `study-montecarlo-paper.toml`).
-const VARIED: [&str; 5] =
-    ["wheel_mass", "wheel_inertia", "body_mass", "body_inertia", "com_distance"];
+const VARIED: [&str; 5] = ["wheel_mass", "wheel_inertia", "body_mass", "body_inertia", "com_distance"];
 
 /// Runs per Monte Carlo iteration.
 const MC_RUNS: u64 = 40;
@@ -47,6 +46,18 @@ fn runs(c: &mut Criterion) {
     g.bench_function("run_20s_recording", |b| b.iter(|| run_scenario(black_box(&sc), true)));
     g.bench_function("load_scenario_from_toml_str", |b| {
         b.iter(|| Scenario::from_toml_str(black_box(&text), "fig4.toml", &[]))
+    });
+    // What a sweep's run pays before simulating: the base override and one per varied key
+    // (values 10 % above the paper's).
+    let paper = twip_core::Params::<f64>::paper();
+    let values =
+        [paper.wheel_mass, paper.wheel_inertia, paper.body_mass, paper.body_inertia, paper.com_distance];
+    let overrides: Vec<String> = std::iter::once("simulation.duration=10.0".to_string())
+        .chain(VARIED.iter().zip(values).map(|(k, v)| format!("plant.{k}={:?}", 1.1 * v)))
+        .collect();
+    assert!(Scenario::from_toml_str(&text, "fig4.toml", &overrides).is_ok(), "{overrides:?}");
+    g.bench_function("load_scenario_with_6_overrides", |b| {
+        b.iter(|| Scenario::from_toml_str(black_box(&text), "fig4.toml", black_box(&overrides)))
     });
     g.finish();
 

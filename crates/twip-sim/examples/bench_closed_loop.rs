@@ -97,9 +97,7 @@ fn main() -> ExitCode {
     let sampled_states: Vec<State<f64>> = match run_scenario(&sc, true) {
         Ok(run) => run
             .trajectory
-            .map(|tr| {
-                tr.rows().step_by(EVERY as usize).map(|r| State::new(r[1], r[2], r[3], r[4])).collect()
-            })
+            .map(|tr| tr.rows().step_by(EVERY as usize).map(|r| State::new(r[1], r[2], r[3], r[4])).collect())
             .unwrap_or_default(),
         Err(e) => {
             eprintln!("bench_closed_loop: {e}");

@@ -20,8 +20,7 @@ use twip_sim::study::{Shard, SweepSpec, run_sweep};
 use twip_sim::{Scenario, run_scenario};
 
 const FIG4: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/fig4.toml");
-const VARIED: [&str; 5] =
-    ["wheel_mass", "wheel_inertia", "body_mass", "body_inertia", "com_distance"];
+const VARIED: [&str; 5] = ["wheel_mass", "wheel_inertia", "body_mass", "body_inertia", "com_distance"];
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -125,7 +124,9 @@ fn main() -> ExitCode {
             println!("{{\"what\":\"fig4\",\"repeats\":{n},\"median_s_no_recording\":{m:.6e}}}");
         }
         _ => {
-            eprintln!("usage: bench_scaling duration | runs [MAX] | sweep [RUNS] [THREADS] | fig4 [N]  [--duration S]");
+            eprintln!(
+                "usage: bench_scaling duration | runs [MAX] | sweep [RUNS] [THREADS] | fig4 [N]  [--duration S]"
+            );
             return ExitCode::from(2);
         }
     }

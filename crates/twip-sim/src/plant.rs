@@ -75,8 +75,9 @@ impl Plant {
     #[must_use]
     pub fn derivative(&self, t: f64, s: &State<f64>, command: Command) -> State<f64> {
         if self.is_bare() {
-            // The general path below with every effect absent performs exactly these operations;
-            // this small branch lets the model inline into the integrator's stages.
+            // The general path below with every effect absent performs exactly these operations
+            // (bit for bit); the common case skips its branches and calls, and the function stays
+            // small enough to inline.
             return match command {
                 Command::Torque(tau) => self.model.derivative(s, tau),
                 Command::Generalized(f) => self.model.derivative_generalized(s, f),
