@@ -51,6 +51,7 @@ pub fn run(a: MergeArgs) -> Result<()> {
     ensure_dir(&a.out)?;
     write_atomic(&a.out.join("runs.csv"), merged.runs_csv.as_bytes()).context("writing runs.csv")?;
     write_summary(&a.out, &merged.summary)?;
+    super::study_plots::sweep_figures(&a.out, &merged.rows, "merged sweep")?;
     print_summary(&a.out, &merged.summary);
     Ok(())
 }

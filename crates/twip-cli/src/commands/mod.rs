@@ -11,6 +11,7 @@ pub mod merge;
 mod report;
 pub mod roa;
 mod simulate;
+mod study_plots;
 pub mod sweep;
 
 use crate::BadInput;

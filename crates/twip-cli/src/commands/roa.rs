@@ -57,6 +57,9 @@ pub struct RoaArgs {
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Skip the outcome maps.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 fn axis(flag: &str, s: &str) -> Result<Axis> {
@@ -91,6 +94,10 @@ pub fn run(a: RoaArgs) -> Result<()> {
     let mut text = serde_json::to_string_pretty(&summary)?;
     text.push('\n');
     write_atomic(&a.out.join("summary.json"), text.as_bytes()).context("writing summary.json")?;
+    if !a.no_plots {
+        let title = a.scenario.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        super::study_plots::roa_figures(&a.out, &cells, &theta0.values(), &theta_dot0.values(), &title)?;
+    }
 
     println!(
         "{:<24} {:>6} {:>9} {:>9} {:>11} {:>6} {:>6}",

@@ -72,6 +72,9 @@ pub struct SweepArgs {
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Skip the histograms and the settling-time ECDF.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// A progress bar on standard error with rate and ETA, hidden unless standard error is a terminal.
@@ -131,6 +134,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
     ensure_dir(&a.out)?;
     write_atomic(&a.out.join("runs.csv"), sweep.runs_csv(&rows).as_bytes()).context("writing runs.csv")?;
     write_summary(&a.out, &summary)?;
+    if !a.no_plots {
+        let title = a.scenario.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        super::study_plots::sweep_figures(&a.out, &rows, &title)?;
+    }
     print_summary(&a.out, &summary);
     Ok(())
 }

@@ -417,6 +417,13 @@ impl Scenario {
         overrides: &[String],
         kind: &str,
     ) -> Result<Self, ScenarioError> {
+        let replaced = Self::text_for_kind(text, origin, kind)?;
+        Self::load(&replaced, origin, dir, overrides)
+    }
+
+    /// The scenario text with its `[controller]` table replaced by `{ kind, nominal }` (see
+    /// [`from_file_for_kind`](Self::from_file_for_kind)).
+    pub fn text_for_kind(text: &str, origin: &str, kind: &str) -> Result<String, ScenarioError> {
         let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
         let nominal = table.get("controller").and_then(|c| c.get("nominal")).cloned();
         let mut ctl = toml::Table::new();
@@ -425,9 +432,8 @@ impl Scenario {
             ctl.insert("nominal".into(), n);
         }
         table.insert("controller".into(), toml::Value::Table(ctl));
-        let replaced = toml::to_string(&table).map_err(|e| {
+        toml::to_string(&table).map_err(|e| {
             ScenarioError::at_key(origin, "controller", format!("cannot rewrite the table: {e}"))
-        })?;
-        Self::load(&replaced, origin, dir, overrides)
+        })
     }
 }

@@ -212,7 +212,7 @@ pub enum RoaError {
 #[derive(Debug, Clone)]
 pub struct Roa {
     spec: RoaSpec,
-    /// (label, extra override) per controller.
+    /// (label, the scenario text rewritten for that kind; `None`: the scenario as given) per controller.
     controllers: Vec<(String, Option<String>)>,
     theta0: Vec<f64>,
     theta_dot0: Vec<f64>,
@@ -251,13 +251,16 @@ impl Roa {
             vec![(base.controller.kind().to_string(), None)]
         } else {
             let mut out = Vec::new();
+            // Each kind runs with its own defaults: the `[controller]` table is replaced by
+            // `{ kind, nominal }`, as `twip compare` does, so one kind's keys never reach another.
             for kind in &spec.controllers {
-                let set = format!("controller.kind={kind}");
-                let mut o = spec.overrides.clone();
-                o.push(set.clone());
-                Scenario::from_toml_str(&spec.text, &spec.origin, &o)
-                    .map_err(|e| RoaError::Controller { kind: kind.clone(), reason: e.to_string() })?;
-                out.push((kind.clone(), Some(set)));
+                let bad = |e: crate::ScenarioError| RoaError::Controller {
+                    kind: kind.clone(),
+                    reason: e.to_string(),
+                };
+                let text = Scenario::text_for_kind(&spec.text, &spec.origin, kind).map_err(bad)?;
+                Scenario::from_toml_str(&text, &spec.origin, &spec.overrides).map_err(bad)?;
+                out.push((kind.clone(), Some(text)));
             }
             out
         };
@@ -291,17 +294,17 @@ impl Roa {
     #[must_use]
     pub fn cell(&self, n: usize) -> RoaCell {
         let per = self.theta0.len() * self.theta_dot0.len();
-        let (label, set) = &self.controllers[n / per];
+        let (label, text) = &self.controllers[n / per];
+        let text = text.as_deref().unwrap_or(&self.spec.text);
         let theta0 = self.theta0[(n % per) / self.theta_dot0.len()];
         let theta_dot0 = self.theta_dot0[n % self.theta_dot0.len()];
         let mut o = self.spec.overrides.clone();
-        o.extend(set.clone());
         o.push(format!("initial.theta={}", exact(theta0)));
         o.push(format!("initial.theta_dot={}", exact(theta_dot0)));
         let hold = self.spec.hold;
         let result = guarded(|| {
-            let sc = Scenario::from_toml_str(&self.spec.text, &self.spec.origin, &o)
-                .map_err(|e| scenario_error_text(&e))?;
+            let sc =
+                Scenario::from_toml_str(text, &self.spec.origin, &o).map_err(|e| scenario_error_text(&e))?;
             let run = run_scenario(&sc, true)
                 .map_err(|e| csv::one_line(&format!("the simulation could not be completed: {e}")))?;
             Ok(classify(&run, hold))
