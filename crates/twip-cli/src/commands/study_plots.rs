@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use twip_sim::study::roa::{Outcome, RoaCell};
 use twip_sim::study::{RunMetrics, RunRow};
 
+/// A metric drawn from a run: file stem, axis label, accessor.
+type Metric = (&'static str, &'static str, fn(&RunMetrics) -> Option<f64>);
+
 /// Writes `settling_time`, `max_abs_theta` and `peak_abs_tau` histograms and the settling-time
 /// ECDF (PNG and SVG) of the successful runs; returns the PNG paths written.
 pub fn sweep_figures(dir: &Path, rows: &[RunRow], title: &str) -> Result<Vec<PathBuf>> {
@@ -18,7 +21,7 @@ pub fn sweep_figures(dir: &Path, rows: &[RunRow], title: &str) -> Result<Vec<Pat
     if ok.is_empty() {
         return Ok(written);
     }
-    let metrics: [(&str, &str, fn(&RunMetrics) -> Option<f64>); 3] = [
+    let metrics: [Metric; 3] = [
         ("settling_time", "settling time (1 cm) [s]", |m| m.settling_time),
         ("max_abs_theta", "max |θ| [rad]", |m| Some(m.max_abs_theta)),
         ("peak_abs_tau", "peak |τ| [N·m]", |m| Some(m.peak_abs_tau)),
