@@ -15,6 +15,32 @@ pub enum ParamError {
 }
 
 impl ParamError {
+    /// `Ok` when every named value is finite and strictly positive; otherwise the first failure.
+    pub fn require_positive<T: crate::Real>(named: &[(&'static str, T)]) -> Result<(), Self> {
+        for &(n, v) in named {
+            if !v.is_finite() {
+                return Err(Self::NonFinite(n));
+            }
+            if v <= T::zero() {
+                return Err(Self::NonPositive(n));
+            }
+        }
+        Ok(())
+    }
+
+    /// `Ok` when every named value is finite and zero or positive; otherwise the first failure.
+    pub fn require_nonnegative<T: crate::Real>(named: &[(&'static str, T)]) -> Result<(), Self> {
+        for &(n, v) in named {
+            if !v.is_finite() {
+                return Err(Self::NonFinite(n));
+            }
+            if v < T::zero() {
+                return Err(Self::Negative(n));
+            }
+        }
+        Ok(())
+    }
+
     /// The name of the offending field.
     #[must_use]
     pub const fn field(&self) -> &'static str {

@@ -57,15 +57,16 @@ impl<T: Real> Params<T> {
 
     /// Checks that every field is finite and strictly positive; the error names the first bad field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, v) in PARAM_NAMES.iter().zip(self.to_array()) {
-            if !v.is_finite() {
-                return Err(ParamError::NonFinite(name));
-            }
-            if v <= T::zero() {
-                return Err(ParamError::NonPositive(name));
-            }
-        }
-        Ok(())
+        let v = self.to_array();
+        ParamError::require_positive(&[
+            (PARAM_NAMES[0], v[0]),
+            (PARAM_NAMES[1], v[1]),
+            (PARAM_NAMES[2], v[2]),
+            (PARAM_NAMES[3], v[3]),
+            (PARAM_NAMES[4], v[4]),
+            (PARAM_NAMES[5], v[5]),
+            (PARAM_NAMES[6], v[6]),
+        ])
     }
 
     /// The lumped parameters `pi = [pi1, pi2, pi3, pi4]` of CONVENTIONS.md.

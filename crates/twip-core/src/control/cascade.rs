@@ -106,27 +106,15 @@ impl<T: Real> CascadeConfig<T> {
 
     /// Checks every setting; the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (n, v) in [
+        ParamError::require_positive(&[
             ("lambda", self.lambda),
             ("k", self.k),
             ("time_scale", self.time_scale),
             ("gain_factor", self.gain_factor),
             ("eps", self.eps),
             ("theta_max", self.theta_max),
-        ] {
-            if !v.is_finite() {
-                return Err(ParamError::NonFinite(n));
-            }
-            if v <= T::zero() {
-                return Err(ParamError::NonPositive(n));
-            }
-        }
-        if !self.rho.is_finite() {
-            return Err(ParamError::NonFinite("rho"));
-        }
-        if self.rho < T::zero() {
-            return Err(ParamError::Negative("rho"));
-        }
+        ])?;
+        ParamError::require_nonnegative(&[("rho", self.rho)])?;
         if self.theta_max >= T::FRAC_PI_2() {
             return Err(ParamError::NonPositive("pi/2 - theta_max"));
         }

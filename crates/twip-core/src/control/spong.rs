@@ -41,27 +41,14 @@ impl<T: Real> RobustGains<T> {
 
     /// Checks that every gain is finite and > 0 (ρ may be 0).
     pub fn validate(&self) -> Result<(), ParamError> {
-        let named = [
+        ParamError::require_positive(&[
             ("lambda", self.lambda[0]),
             ("lambda", self.lambda[1]),
             ("k", self.k[0]),
             ("k", self.k[1]),
             ("eps", self.eps),
-        ];
-        for (n, v) in named {
-            if !v.is_finite() {
-                return Err(ParamError::NonFinite(n));
-            }
-            if v <= T::zero() {
-                return Err(ParamError::NonPositive(n));
-            }
-        }
-        if !self.rho.is_finite() {
-            return Err(ParamError::NonFinite("rho"));
-        }
-        if self.rho < T::zero() {
-            return Err(ParamError::Negative("rho"));
-        }
+        ])?;
+        ParamError::require_nonnegative(&[("rho", self.rho)])?;
         Ok(())
     }
 }
@@ -88,16 +75,12 @@ impl<T: Real> AdaptiveBound<T> {
 
     /// Checks that all fields are finite and non-negative and `ρ0 <= ρ_max`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (n, v) in
-            [("gamma", self.gamma), ("leak", self.leak), ("rho0", self.rho0), ("rho_max", self.rho_max)]
-        {
-            if !v.is_finite() {
-                return Err(ParamError::NonFinite(n));
-            }
-            if v < T::zero() {
-                return Err(ParamError::Negative(n));
-            }
-        }
+        ParamError::require_nonnegative(&[
+            ("gamma", self.gamma),
+            ("leak", self.leak),
+            ("rho0", self.rho0),
+            ("rho_max", self.rho_max),
+        ])?;
         if self.rho0 > self.rho_max {
             return Err(ParamError::Negative("rho_max - rho0"));
         }

@@ -396,12 +396,7 @@ impl Scenario {
     /// `twip compare` runs. The scenario's `text` is the rewritten table, so that it reproduces
     /// the run.
     pub fn from_file_for_kind(path: &Path, overrides: &[String], kind: &str) -> Result<Self, ScenarioError> {
-        let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            message: format!("cannot read the scenario file: {e}"),
-            io: Some(e),
-            ..ScenarioError::at_key(&origin, "", "")
-        })?;
+        let (text, origin) = super::read_text(path)?;
         Self::load_for_kind(&text, &origin, path.parent(), overrides, kind)
     }
 

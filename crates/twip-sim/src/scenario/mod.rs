@@ -26,6 +26,17 @@ use twip_core::{Model, Params, Reference, State};
 /// The built-in default scenario: the paper's Fig. 4 (`scenarios/fig4.toml`, compiled in).
 pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/fig4.toml");
 
+/// Reads a scenario file: its text and its origin (the path as displayed in errors).
+pub(crate) fn read_text(path: &Path) -> Result<(String, String), ScenarioError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        message: format!("cannot read the scenario file: {e}"),
+        io: Some(e),
+        ..ScenarioError::at_key(&origin, "", "")
+    })?;
+    Ok((text, origin))
+}
+
 /// A validated scenario, ready to run.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -61,12 +72,7 @@ pub struct Scenario {
 impl Scenario {
     /// Reads and validates the scenario at `path`, applying `--set` overrides (`section.key=value`).
     pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self, ScenarioError> {
-        let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            message: format!("cannot read the scenario file: {e}"),
-            io: Some(e),
-            ..ScenarioError::at_key(&origin, "", "")
-        })?;
+        let (text, origin) = read_text(path)?;
         Self::load(&text, &origin, path.parent(), overrides)
     }
 
