@@ -17,13 +17,18 @@ pub type Mat2<T> = [[T; 2]; 2];
 pub struct Model<T> {
     params: Params<T>,
     pi: Pi<T>,
+    /// `1 / r`, so the hot path multiplies instead of dividing.
+    inv_radius: T,
+    /// `pi1 pi3`, the constant part of `det M`.
+    pi1_pi3: T,
 }
 
 impl<T: Real> Model<T> {
     /// Validates `params` (all finite and > 0) and builds the model.
     pub fn try_new(params: Params<T>) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params, pi: params.pi() })
+        let pi = params.pi();
+        Ok(Self { params, pi, inv_radius: T::one() / params.wheel_radius, pi1_pi3: pi.pi1() * pi.pi3() })
     }
 
     /// The physical parameters.
@@ -73,15 +78,16 @@ impl<T: Real> Model<T> {
         let m12 = p2 * cs;
         let rhs0 = f[0] + p2 * sn * s.theta_dot * s.theta_dot;
         let rhs1 = f[1] + p4 * sn;
-        // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters.
-        let det = p1 * p3 - m12 * m12;
-        [(p3 * rhs0 - m12 * rhs1) / det, (p1 * rhs1 - m12 * rhs0) / det]
+        // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters. One division:
+        // the two solutions share the reciprocal (Cramer's rule).
+        let inv_det = T::one() / (self.pi1_pi3 - m12 * m12);
+        [(p3 * rhs0 - m12 * rhs1) * inv_det, (p1 * rhs1 - m12 * rhs0) * inv_det]
     }
 
     /// Generalized force `B tau` of a motor torque.
     #[must_use]
     pub fn torque_force(&self, tau: T) -> [T; 2] {
-        [tau / self.params.wheel_radius, -tau]
+        [tau * self.inv_radius, -tau]
     }
 
     /// Time derivative of the state under motor torque `tau` [N·m] (the underactuated plant).

@@ -183,6 +183,11 @@ pub struct AdaptiveRobustFuzzy<T: Real> {
     lam: T,
     k: T,
     sin_max: T,
+    /// `r / pi4` and `pi2 / (pi1 pi4)`: `v = F (r pi1 + pi2 cos theta) / (pi1 pi4)` without a
+    /// division on the hot path.
+    tilt_gain: [T; 2],
+    /// `1 / eps` of the boundary layer.
+    inv_eps: T,
     fuzzy: FuzzyBalance<T>,
     rho_hat: T,
     pi1_hat: T,
@@ -207,6 +212,8 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
             lam: config.lambda / config.time_scale,
             k: config.gain_factor * config.k / config.time_scale,
             sin_max: config.theta_max.sin(),
+            tilt_gain: [r / pi.pi4(), pi.pi2() / (pi.pi1() * pi.pi4())],
+            inv_eps: T::one() / config.eps,
             fuzzy,
             rho_hat: T::zero(),
             pi1_hat: pi.pi1(),
@@ -265,12 +272,13 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         } else if w.abs() > eps {
             -self.rho_hat * sign(w)
         } else {
-            -self.rho_hat * w / eps
+            -self.rho_hat * w * self.inv_eps
         };
         let pi1 = self.pi1_hat;
         let force = y_ddot_r * (pi1 + u) - self.k * sigma;
-        let (p1, p2, p4) = (self.pi.pi1(), self.pi.pi2(), self.pi.pi4());
-        let v = (force / p1) * (self.r * p1 + p2 * s.theta.cos()) / p4;
+        let p1 = self.pi.pi1();
+        let [ga, gb] = self.tilt_gain;
+        let v = force * (ga + gb * s.theta.cos());
         // A non-finite measurement must not command a full lean: hold the upright instead.
         let v = if v.is_finite() { v } else { T::zero() };
         let theta_ref = clamp(v, -self.sin_max, self.sin_max).asin();

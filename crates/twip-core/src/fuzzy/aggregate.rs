@@ -113,27 +113,49 @@ pub(crate) fn centroid_of<T: Real, const N: usize>(heights: &[T; N], partition: 
     let (one, two, half) = (T::one(), T::of(2.0), T::of(0.5));
     let step = partition.step();
     let centres = partition.centres();
-    let mut area = T::zero();
-    let mut moment = T::zero();
-    for (&h, &c) in heights.iter().zip(centres.iter()) {
+    // Each set's net area and moment (its clipped triangle minus its overlap with the next set)
+    // are independent of the others; summing them pairwise keeps the chain of dependent
+    // additions short (the controller's sample is latency-bound).
+    let mut area = [T::zero(); N];
+    let mut moment = [T::zero(); N];
+    for (k, ((ak, mk), (&h, &c))) in
+        area.iter_mut().zip(moment.iter_mut()).zip(heights.iter().zip(centres.iter())).enumerate()
+    {
         let a = h * (two - h);
-        area = area + a;
-        moment = moment + c * a;
-    }
-    for ((&a, &b), &c) in heights.iter().zip(heights.iter().skip(1)).zip(centres.iter()) {
-        let m = min_nn(min_nn(a, b), half);
-        let o = m * (one - m);
-        area = area - o;
-        moment = moment - (c + half * step) * o;
+        let o = heights.get(k + 1).map_or(T::zero(), |&b| {
+            let m = min_nn(min_nn(h, b), half);
+            m * (one - m)
+        });
+        *ak = a - o;
+        *mk = c * a - (c + half * step) * o;
     }
     let first = heights.first().copied().unwrap_or_else(T::zero);
     let last = heights.last().copied().unwrap_or_else(T::zero);
     let (af, al) = (half * first * (two - first), half * last * (two - last));
     // The outer half of set 0 has moment c_0 af - h m(first) with c_0 = -1; the outer half of
     // set N-1 has c_{N-1} al + h m(last) with c_{N-1} = 1.
-    area = area - af - al;
-    moment = moment + af + step * half_moment(first) - al - step * half_moment(last);
+    let area = pairwise_sum(area) - (af + al);
+    let moment = pairwise_sum(moment) + ((af - al) + step * (half_moment(first) - half_moment(last)));
     if area > T::zero() { (moment / area).max(-one).min(one) } else { T::zero() }
+}
+
+/// `x_0 + ... + x_{N-1}` added pairwise (a tree of depth `ceil(log2 N)`); the loops have
+/// constant trip counts and unroll.
+#[inline(always)]
+fn pairwise_sum<T: Real, const N: usize>(mut xs: [T; N]) -> T {
+    let mut stride = 1;
+    while stride < N {
+        let mut i = 0;
+        while i + stride < N {
+            let b = xs.get(i + stride).copied().unwrap_or_else(T::zero);
+            if let Some(a) = xs.get_mut(i) {
+                *a = *a + b;
+            }
+            i += 2 * stride;
+        }
+        stride *= 2;
+    }
+    xs.first().copied().unwrap_or_else(T::zero)
 }
 
 /// The smallest `y` where the area under the aggregate left of `y` reaches half the total, for

@@ -76,22 +76,35 @@ pub fn parse_with_overrides(
     if overrides.is_empty() {
         return Ok(spec);
     }
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+    let base: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+    let bad = |arg: &String, message: String| ScenarioError {
+        from_override: Some(arg.clone()),
+        ..ScenarioError::at_key(origin, "", message)
+    };
+    let mut table = base.clone();
+    let mut parsed = Vec::with_capacity(overrides.len());
     for arg in overrides {
-        let bad = |message: String| ScenarioError {
-            from_override: Some(arg.clone()),
-            ..ScenarioError::at_key(origin, "", message)
-        };
-        let (path, value) = parse_override(arg).map_err(bad)?;
-        set_path(&mut table, &path, value).map_err(bad)?;
-        ScenarioSpec::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-            let mut err = bad(e.message().to_string());
-            err.key = Some(path.join("."));
-            err
-        })?;
+        let (path, value) = parse_override(arg).map_err(|m| bad(arg, m))?;
+        set_path(&mut table, &path, value.clone()).map_err(|m| bad(arg, m))?;
+        parsed.push((arg, path, value));
     }
-    ScenarioSpec::deserialize(toml::Value::Table(table))
-        .map_err(|e| ScenarioError::at_key(origin, "", e.message().to_string()))
+    // The common case (every override valid) deserializes once; only on failure are the
+    // overrides replayed one by one to blame the first that makes the document invalid.
+    let all = match ScenarioSpec::deserialize(toml::Value::Table(table)) {
+        Ok(spec) => return Ok(spec),
+        Err(e) => e,
+    };
+    let mut table = base;
+    for (arg, path, value) in parsed {
+        // Each of these succeeded above on the same table, so it succeeds again.
+        set_path(&mut table, &path, value).map_err(|m| bad(arg, m))?;
+        if let Err(e) = ScenarioSpec::deserialize(toml::Value::Table(table.clone())) {
+            let mut err = bad(arg, e.message().to_string());
+            err.key = Some(path.join("."));
+            return Err(err);
+        }
+    }
+    Err(ScenarioError::at_key(origin, "", all.message().to_string()))
 }
 
 /// Turns a TOML error into a scenario error with the line of its span and, where the line is a
