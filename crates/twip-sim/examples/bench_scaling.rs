@@ -46,6 +46,8 @@ fn fig4(overrides: &[String]) -> Scenario {
     Scenario::from_file(Path::new(FIG4), overrides).expect("fig4.toml validates")
 }
 
+/// Wall time [s] of one sweep and how many of its runs stayed upright (did not fall; with 10 s
+/// runs none has settled yet, since Fig. 4's move settles at about 12 s).
 fn sweep(text: &str, runs: u64, duration: f64, threads: usize) -> (f64, usize) {
     let spec = SweepSpec {
         text: text.to_string(),
@@ -59,7 +61,7 @@ fn sweep(text: &str, runs: u64, duration: f64, threads: usize) -> (f64, usize) {
     let t0 = Instant::now();
     let rows = run_sweep(spec, threads).expect("the sweep is valid");
     let secs = t0.elapsed().as_secs_f64();
-    (secs, rows.iter().filter(|r| r.success()).count())
+    (secs, rows.iter().filter(|r| r.result.as_ref().is_ok_and(|m| !m.fell)).count())
 }
 
 fn main() -> ExitCode {
@@ -101,7 +103,7 @@ fn main() -> ExitCode {
                     }
                     let s = median(best);
                     println!(
-                        "{{\"what\":\"sweep\",\"runs\":{runs},\"threads\":{threads},\"duration_s\":{duration},\"median_wall_s\":{s:.6e},\"runs_per_s\":{:.1},\"successes\":{ok},\"repeats\":{repeats}}}",
+                        "{{\"what\":\"sweep\",\"runs\":{runs},\"threads\":{threads},\"duration_s\":{duration},\"median_wall_s\":{s:.6e},\"runs_per_s\":{:.1},\"upright\":{ok},\"repeats\":{repeats}}}",
                         runs as f64 / s
                     );
                 }
@@ -113,7 +115,7 @@ fn main() -> ExitCode {
             let threads = num(2, 2.0) as usize;
             let (s, ok) = sweep(&text, runs, duration, threads);
             println!(
-                "{{\"what\":\"sweep\",\"runs\":{runs},\"threads\":{threads},\"duration_s\":{duration},\"wall_s\":{s:.6e},\"runs_per_s\":{:.1},\"successes\":{ok}}}",
+                "{{\"what\":\"sweep\",\"runs\":{runs},\"threads\":{threads},\"duration_s\":{duration},\"wall_s\":{s:.6e},\"runs_per_s\":{:.1},\"upright\":{ok}}}",
                 runs as f64 / s
             );
         }
