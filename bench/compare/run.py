@@ -329,7 +329,7 @@ def closed_loop_comparison(quick: bool) -> tuple[str, list[str]]:
     from scipy.integrate import solve_ivp
 
     print("== (b) closed loop: twip", flush=True)
-    d = cargo_example("twip-sim", "bench_closed_loop", ["31" if quick else "101"])
+    d = cargo_example("twip-sim", "bench_closed_loop", ["31" if quick else "1001"])
     p1, p2, p3, p4 = d["pi"]
     r = d["wheel_radius"]
     k0, k1, k2, k3 = d["k"]
