@@ -287,7 +287,16 @@ fn firmware_closed_loop_on_a_cortex_m4_matches_the_host_and_fits_the_budget() {
     let cascade = r.instructions.iter().find(|i| i.0 == "adaptive_robust_fuzzy").expect("cascade count");
     assert_eq!(cascade.4, 1000);
     assert!(cascade.3 < BUDGET, "a cascade step costs up to {} instructions (budget {BUDGET})", cascade.3);
-    for name in ["robust_projection", "robust_plus_fuzzy", "fuzzy_balance"] {
+    for name in [
+        "robust_projection",
+        "robust_plus_fuzzy",
+        "fuzzy_balance",
+        "lqr",
+        "pid",
+        "pd_fuzzy",
+        "feedback_linearization",
+        "takagi_sugeno",
+    ] {
         assert!(r.instructions.iter().any(|i| i.0 == name), "no count for {name}");
     }
 

@@ -14,8 +14,10 @@
 //! 2. `calibration,...` lines describing the instruction counter (see `icount`);
 //! 3. `instructions,<what>,<min>,<median>,<max>,<samples>`: instructions per call, measured at
 //!    every `MEASURE_EVERY`-th sample along the closed-loop trajectory. The other controllers of
-//!    the core run in shadow: they see the same measured states every sample, their torques are
-//!    discarded (alone, the literal law falls and the fuzzy loop does not track position);
+//!    the core (the literal law, the fuzzy loop and the baselines: LQR, cascade PID, PD + fuzzy,
+//!    feedback linearization, Takagi–Sugeno) run in shadow: they see the same measured states
+//!    every sample, their torques are discarded (alone, the literal law falls and the fuzzy loop
+//!    does not track position; the baselines would each make their own trajectory);
 //! 4. `stack_bytes,<controller>,<bytes>`: peak stack of one `control` call;
 //! 5. `state_bytes,<controller>,<bytes>`: the size of the controller value (settings and state);
 //! 6. `done,<samples>,<final x>`.
@@ -33,11 +35,19 @@ use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, hprintln};
 use panic_semihosting as _;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
+use twip_core::control::feedback_linearization::{
+    FeedbackLinearization, FeedbackLinearizationConfig, pfl_model,
+};
 use twip_core::control::literal::{Mode, RobustConfig, RobustController};
+use twip_core::control::lqr::{StateFeedback, StateFeedbackConfig};
+use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
+use twip_core::control::pid::{CascadePid, PidConfig};
 use twip_core::control::spong::RobustGains;
+use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoConfig, local_model};
+use twip_core::design::{DesignError, lqr};
 use twip_core::fuzzy::FuzzyBalance;
 use twip_core::integrate::rk4_step;
-use twip_core::{Controller, Model, ParamError, Params, Real, Reference, Setpoint, State};
+use twip_core::{Controller, Model, ParamError, Params, Real, Reference, Setpoint, State, linearize};
 
 use icount::Counter;
 
@@ -52,12 +62,25 @@ const MEASURE_EVERY: u32 = 10;
 const SAMPLES: usize = (STEPS / MEASURE_EVERY) as usize;
 /// The run counts as a fall past this tilt [rad] (the simulator's default `fall_angle`).
 const FALL_ANGLE: f32 = core::f32::consts::FRAC_PI_2;
+/// The controllers measured, in the order of the stack and size reports.
+const NAMES: [&str; 9] = [
+    "adaptive_robust_fuzzy",
+    "robust_projection",
+    "robust_plus_fuzzy",
+    "fuzzy_balance",
+    "lqr",
+    "pid",
+    "pd_fuzzy",
+    "feedback_linearization",
+    "takagi_sugeno",
+];
 /// The sample whose `control` calls are measured for stack use (mid-move).
 const STACK_SAMPLE: u32 = 4000;
 
 /// Why the run failed.
 enum Failure {
     Config(&'static str, ParamError),
+    Design(&'static str, DesignError),
     Calibration(icount::NotInstructionCounted),
     NonFiniteTorque { k: u32 },
     NonFiniteState { k: u32 },
@@ -68,6 +91,7 @@ impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Config(what, e) => write!(f, "{what}: {e}"),
+            Self::Design(what, e) => write!(f, "{what}: {e}"),
             Self::Calibration(c) => write!(
                 f,
                 "SysTick does not count instructions ({} instructions took {} ticks); run under `-icount shift=0`",
@@ -177,6 +201,14 @@ fn control_stack<C: Controller<f32> + Clone>(c: &C, t: f32, s: &State<f32>, sp: 
     .unwrap_or(u32::MAX)
 }
 
+/// The LQR gain of `kind = "lqr"`'s default weights (`Q = diag(10, 10, 1, 0.1)`, `r = 10`) for
+/// `(a, b)`, designed once at start-up in `f64` (software floating point here; any stabilizing
+/// gain costs the same per step).
+fn lqr_gain(what: &'static str, a: &[[f64; 4]; 4], b: &[f64; 4]) -> Result<[f32; 4], Failure> {
+    let q = [[10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]];
+    lqr(a, b, &q, 10.0).map(|d| d.k.map(|v| v as f32)).map_err(|e| Failure::Design(what, e))
+}
+
 #[entry]
 fn main() -> ! {
     match run() {
@@ -208,6 +240,29 @@ fn run() -> Result<(), Failure> {
     let mut projection = robust(Mode::Projection)?;
     let mut plus_fuzzy = robust(Mode::PlusFuzzy)?;
     let mut fuzzy = FuzzyBalance::<f32>::paper();
+    // The baselines of docs/CONTROLLERS.md, gains designed on the nominal model.
+    let design = Model::try_new(Params::<f64>::paper()).map_err(|e| Failure::Config("design model", e))?;
+    let lin = linearize(&design);
+    let mut lqr_c = StateFeedback::try_new(StateFeedbackConfig { k: lqr_gain("lqr", &lin.a, &lin.b)? })
+        .map_err(|e| Failure::Config("lqr", e))?;
+    let mut pid = CascadePid::try_new(PidConfig::<f32>::paper()).map_err(|e| Failure::Config("pid", e))?;
+    let mut pd_fuzzy =
+        PdFuzzy::try_new(PdFuzzyConfig::<f32>::paper()).map_err(|e| Failure::Config("pd_fuzzy", e))?;
+    let pfl = pfl_model(&design);
+    let fl_config = FeedbackLinearizationConfig { k: lqr_gain("feedback_linearization", &pfl.a, &pfl.b)? };
+    let mut fl = FeedbackLinearization::try_new(fl_config, nominal)
+        .map_err(|e| Failure::Config("feedback_linearization", e))?;
+    let theta_m = 0.3;
+    let local = |th: f64| {
+        let l = local_model(&design, th);
+        lqr_gain("takagi_sugeno", &l.a, &l.b)
+    };
+    let ts_config = TakagiSugenoConfig {
+        theta_m: theta_m as f32,
+        gains: [local(-theta_m)?, local(0.0)?, local(theta_m)?],
+        membership: Membership::Triangular,
+    };
+    let mut ts = TakagiSugeno::try_new(ts_config).map_err(|e| Failure::Config("takagi_sugeno", e))?;
     let plant = Model::try_new(Params::<f32>::paper()).map_err(|e| Failure::Config("plant", e))?;
     let reference = Reference::<f32>::paper();
 
@@ -215,13 +270,18 @@ fn run() -> Result<(), Failure> {
     let mut n_projection = Samples::new("robust_projection");
     let mut n_plus_fuzzy = Samples::new("robust_plus_fuzzy");
     let mut n_fuzzy = Samples::new("fuzzy_balance");
+    let mut n_lqr = Samples::new("lqr");
+    let mut n_pid = Samples::new("pid");
+    let mut n_pd_fuzzy = Samples::new("pd_fuzzy");
+    let mut n_fl = Samples::new("feedback_linearization");
+    let mut n_ts = Samples::new("takagi_sugeno");
     let mut n_reference = Samples::new("reference_min_jerk");
     let mut n_rk4 = Samples::new("plant_rk4_step");
     let mut n_sincos = Samples::new("real_sin_cos(theta)");
     let mut n_asin = Samples::new("real_asin(theta)");
     let mut n_sqrt = Samples::new("real_sqrt(1+theta)");
     let mut n_min = Samples::new("real_min(theta;1)");
-    let mut stack = [0u32; 4];
+    let mut stack = [0u32; 9];
 
     hprintln!("t,x,theta,x_dot,theta_dot,tau");
     let mut s = State::<f32>::upright();
@@ -234,6 +294,11 @@ fn run() -> Result<(), Failure> {
             n_projection.push(control_cost(&ic, &projection, t, &s, &sp));
             n_plus_fuzzy.push(control_cost(&ic, &plus_fuzzy, t, &s, &sp));
             n_fuzzy.push(control_cost(&ic, &fuzzy, t, &s, &sp));
+            n_lqr.push(control_cost(&ic, &lqr_c, t, &s, &sp));
+            n_pid.push(control_cost(&ic, &pid, t, &s, &sp));
+            n_pd_fuzzy.push(control_cost(&ic, &pd_fuzzy, t, &s, &sp));
+            n_fl.push(control_cost(&ic, &fl, t, &s, &sp));
+            n_ts.push(control_cost(&ic, &ts, t, &s, &sp));
             n_reference.push(ic.instructions(
                 || {
                     black_box(reference.at(black_box(t)));
@@ -253,6 +318,11 @@ fn run() -> Result<(), Failure> {
                 control_stack(&projection, t, &s, &sp),
                 control_stack(&plus_fuzzy, t, &s, &sp),
                 control_stack(&fuzzy, t, &s, &sp),
+                control_stack(&lqr_c, t, &s, &sp),
+                control_stack(&pid, t, &s, &sp),
+                control_stack(&pd_fuzzy, t, &s, &sp),
+                control_stack(&fl, t, &s, &sp),
+                control_stack(&ts, t, &s, &sp),
             ];
         }
         let tau = cascade.control(t, DT, &s, &sp);
@@ -260,6 +330,11 @@ fn run() -> Result<(), Failure> {
         black_box(projection.control(t, DT, &s, &sp));
         black_box(plus_fuzzy.control(t, DT, &s, &sp));
         black_box(fuzzy.control(t, DT, &s, &sp));
+        black_box(lqr_c.control(t, DT, &s, &sp));
+        black_box(pid.control(t, DT, &s, &sp));
+        black_box(pd_fuzzy.control(t, DT, &s, &sp));
+        black_box(fl.control(t, DT, &s, &sp));
+        black_box(ts.control(t, DT, &s, &sp));
         if !tau.is_finite() {
             return Err(Failure::NonFiniteTorque { k });
         }
@@ -307,6 +382,11 @@ fn run() -> Result<(), Failure> {
         &mut n_projection,
         &mut n_plus_fuzzy,
         &mut n_fuzzy,
+        &mut n_lqr,
+        &mut n_pid,
+        &mut n_pd_fuzzy,
+        &mut n_fl,
+        &mut n_ts,
         &mut n_reference,
         &mut n_rk4,
         &mut n_sincos,
@@ -316,9 +396,7 @@ fn run() -> Result<(), Failure> {
     ] {
         n.report();
     }
-    for (name, bytes) in
-        ["adaptive_robust_fuzzy", "robust_projection", "robust_plus_fuzzy", "fuzzy_balance"].iter().zip(stack)
-    {
+    for (name, bytes) in NAMES.iter().zip(stack) {
         hprintln!("stack_bytes,{},{}", name, bytes);
     }
     let sizes = [
@@ -326,10 +404,13 @@ fn run() -> Result<(), Failure> {
         core::mem::size_of_val(&projection),
         core::mem::size_of_val(&plus_fuzzy),
         core::mem::size_of_val(&fuzzy),
+        core::mem::size_of_val(&lqr_c),
+        core::mem::size_of_val(&pid),
+        core::mem::size_of_val(&pd_fuzzy),
+        core::mem::size_of_val(&fl),
+        core::mem::size_of_val(&ts),
     ];
-    for (name, bytes) in
-        ["adaptive_robust_fuzzy", "robust_projection", "robust_plus_fuzzy", "fuzzy_balance"].iter().zip(sizes)
-    {
+    for (name, bytes) in NAMES.iter().zip(sizes) {
         hprintln!("state_bytes,{},{}", name, bytes);
     }
     hprintln!("done,{},{}", STEPS, s.x);
