@@ -6,6 +6,7 @@
 //! cargo run --release --example bench_scaling -p twip-sim -- runs 10000      # 1, 10, ..., 10^4 runs, 1 and 2 threads
 //! cargo run --release --example bench_scaling -p twip-sim -- sweep 100000 2  # one sweep: 10^5 runs on 2 threads
 //! cargo run --release --example bench_scaling -p twip-sim -- fig4 200        # fig4 (20 s) 200 times (for profilers)
+//! cargo run --release --example bench_scaling -p twip-sim -- pair 200        # two fig4 runs: one after the other vs in lock step
 //! ```
 //!
 //! Monte Carlo runs are the library's sweep runner (`twip_sim::study::run_sweep`, recording off)
@@ -16,6 +17,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
+use twip_sim::simulate::run_scenario_pair;
 use twip_sim::study::{Shard, SweepSpec, run_sweep};
 use twip_sim::{Scenario, run_scenario};
 
@@ -119,6 +121,27 @@ fn main() -> ExitCode {
                 runs as f64 / s
             );
         }
+        Some("pair") => {
+            // Two different robots (the second 20 % heavier) on fig4's task, `--duration` long.
+            let n = num(1, 200.0) as usize;
+            let d = format!("simulation.duration={duration:?}");
+            let a = fig4(std::slice::from_ref(&d));
+            let b = fig4(&[d, "plant.body_mass=0.72".into()]);
+            let (pa, pb) = run_scenario_pair(&a, &b);
+            assert_eq!(pa.unwrap().summary, run_scenario(&a, false).unwrap().summary);
+            assert_eq!(pb.unwrap().summary, run_scenario(&b, false).unwrap().summary);
+            let mut one_after_other = Vec::new();
+            let mut lock_step = Vec::new();
+            for _ in 0..n {
+                one_after_other.push(time(1, || (run_scenario(&a, false), run_scenario(&b, false))));
+                lock_step.push(time(1, || run_scenario_pair(&a, &b)));
+            }
+            let (s, p) = (median(one_after_other), median(lock_step));
+            println!(
+                "{{\"what\":\"pair\",\"duration_s\":{duration},\"repeats\":{n},\"median_s_one_after_other\":{s:.6e},\"median_s_lock_step\":{p:.6e},\"speedup\":{:.3}}}",
+                s / p
+            );
+        }
         Some("fig4") => {
             let n = num(1, 200.0) as usize;
             let sc = fig4(&[]);
@@ -127,7 +150,7 @@ fn main() -> ExitCode {
         }
         _ => {
             eprintln!(
-                "usage: bench_scaling duration | runs [MAX] | sweep [RUNS] [THREADS] | fig4 [N]  [--duration S]"
+                "usage: bench_scaling duration | runs [MAX] | sweep [RUNS] [THREADS] | fig4 [N] | pair [N]  [--duration S]"
             );
             return ExitCode::from(2);
         }

@@ -24,7 +24,7 @@ use super::stats::{MetricStats, Z_95, wilson_interval};
 use super::{Shard, VERSION, fnv1a64, guarded, scenario_error_text};
 use crate::metrics::Summary;
 use crate::scenario::{Scenario, ScenarioError};
-use crate::simulate::run_scenario;
+use crate::simulate::{Run, SimError, run_scenario, run_scenario_pair};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -505,22 +505,52 @@ impl Sweep {
     #[must_use]
     pub fn run_one(&self, i: u64) -> RunRow {
         let values = self.values(i);
-        let mut overrides = self.spec.overrides.clone();
-        overrides.extend(self.keys.iter().zip(&values).map(|(k, v)| format!("{k}={v}")));
         let result = guarded(|| {
-            let mut sc = Scenario::from_toml_str(&self.spec.text, &self.spec.origin, &overrides)
-                .map_err(|e| scenario_error_text(&e))?;
-            sc.noise_stream = i;
-            let run = run_scenario(&sc, false)
-                .map_err(|e| one_line(&format!("the simulation could not be completed: {e}")))?;
-            Ok(RunMetrics::from(&run.summary))
+            let sc = self.scenario(i, &values)?;
+            metrics_of(run_scenario(&sc, false))
         });
         RunRow { run: i, values, result }
     }
 
-    /// Runs this shard's runs on a local pool of `threads` workers (0: one per core), in any
-    /// order, and returns the rows ordered by run index. `progress(done, total)` is called after
-    /// each run, from the worker threads.
+    /// Runs `i` and `j` advanced in lock step on this thread ([`run_scenario_pair`]): the same
+    /// rows as two [`run_one`](Self::run_one) calls, in less time. A run whose scenario does not
+    /// load runs nothing; a panic reruns both alone, so that it is reported against its own run.
+    #[must_use]
+    pub fn run_two(&self, i: u64, j: u64) -> [RunRow; 2] {
+        let (vi, vj) = (self.values(i), self.values(j));
+        let pair = guarded(|| {
+            Ok(match (self.scenario(i, &vi), self.scenario(j, &vj)) {
+                (Ok(a), Ok(b)) => {
+                    let (ra, rb) = run_scenario_pair(&a, &b);
+                    (metrics_of(ra), metrics_of(rb))
+                }
+                (a, b) => (
+                    a.and_then(|sc| metrics_of(run_scenario(&sc, false))),
+                    b.and_then(|sc| metrics_of(run_scenario(&sc, false))),
+                ),
+            })
+        });
+        match pair {
+            Ok((ri, rj)) => {
+                [RunRow { run: i, values: vi, result: ri }, RunRow { run: j, values: vj, result: rj }]
+            }
+            Err(_) => [self.run_one(i), self.run_one(j)],
+        }
+    }
+
+    /// The validated scenario of run `i` with its drawn `values`, on noise stream `i`.
+    fn scenario(&self, i: u64, values: &[String]) -> Result<Scenario, String> {
+        let mut overrides = self.spec.overrides.clone();
+        overrides.extend(self.keys.iter().zip(values).map(|(k, v)| format!("{k}={v}")));
+        let mut sc = Scenario::from_toml_str(&self.spec.text, &self.spec.origin, &overrides)
+            .map_err(|e| scenario_error_text(&e))?;
+        sc.noise_stream = i;
+        Ok(sc)
+    }
+
+    /// Runs this shard's runs on a local pool of `threads` workers (0: one per core), two at a
+    /// time per worker ([`run_two`](Self::run_two)), and returns the rows ordered by run index.
+    /// `progress(done, total)` is called after each pair, from the worker threads.
     pub fn run(
         &self,
         threads: usize,
@@ -530,17 +560,22 @@ impl Sweep {
         let range = self.range();
         let total = range.end - range.start;
         let done = AtomicU64::new(0);
-        let (start, end) = (range.start as usize, range.end as usize);
-        Ok(pool.install(|| {
-            (start..end)
+        let (start, end) = (range.start, range.end);
+        let pairs = total.div_ceil(2);
+        let rows: Vec<Vec<RunRow>> = pool.install(|| {
+            (0..pairs)
                 .into_par_iter()
-                .map(|i| {
-                    let row = self.run_one(i as u64);
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    row
+                .map(|p| {
+                    let i = start + 2 * p;
+                    let rows =
+                        if i + 1 < end { self.run_two(i, i + 1).to_vec() } else { vec![self.run_one(i)] };
+                    let n = rows.len() as u64;
+                    progress(done.fetch_add(n, Ordering::Relaxed) + n, total);
+                    rows
                 })
                 .collect()
-        }))
+        });
+        Ok(rows.into_iter().flatten().collect())
     }
 
     /// `runs.csv` of `rows`.
@@ -554,6 +589,12 @@ impl Sweep {
     pub fn summary(&self, command: &str, rows: &[RunRow]) -> SweepSummary {
         summarize(&self.settings(), command, Some(self.spec.shard), self.range(), rows)
     }
+}
+
+/// A run's metrics, or its failure as one line of text.
+fn metrics_of(run: Result<Run, SimError>) -> Result<RunMetrics, String> {
+    run.map(|r| RunMetrics::from(&r.summary))
+        .map_err(|e| one_line(&format!("the simulation could not be completed: {e}")))
 }
 
 /// Runs a whole sweep (`spec.shard` of it) on `threads` workers with recording off, and returns
@@ -592,6 +633,8 @@ mod tests {
             parts.extend(s.run(2, &|_, _| {}).unwrap());
         }
         assert_eq!(parts, rows1);
+        // Run in pairs (`run_two`), each row is the row of that run alone.
+        assert_eq!(rows1, (0..6).map(|i| whole.run_one(i)).collect::<Vec<_>>());
         assert_eq!(
             rows1.iter().map(|r| r.values[2].as_str()).collect::<Vec<_>>(),
             ["9.81", "9.7", "9.81", "9.7", "9.81", "9.7"]
