@@ -157,13 +157,15 @@ pub fn simulate_pair<C: Controller<f64>>(
     // `None` while a run goes on; `Some(Ok)` once its last sample is taken, `Some(Err)` on failure.
     let mut done_a: Option<Result<(), SimError>> = None;
     let mut done_b: Option<Result<(), SimError>> = None;
+    // Notes a sample's outcome: `Ok(true)` (its last sample) ends the run, an error fails it.
+    let settle = |done: &mut Option<Result<(), SimError>>, outcome: Result<bool, SimError>| match outcome {
+        Ok(false) => {}
+        Ok(true) => *done = Some(Ok(())),
+        Err(e) => *done = Some(Err(e)),
+    };
     let sample = |sim: &mut Stepper<'_, '_, C>, done: &mut Option<Result<(), SimError>>| {
         if done.is_none() {
-            match sim.sample() {
-                Ok(false) => {}
-                Ok(true) => *done = Some(Ok(())),
-                Err(e) => *done = Some(Err(e)),
-            }
+            settle(done, sim.sample());
         }
     };
     let advance = |sim: &mut Stepper<'_, '_, C>, done: &mut Option<Result<(), SimError>>| {
@@ -182,11 +184,7 @@ pub fn simulate_pair<C: Controller<f64>>(
             for (sim, (sp, m, tau), done) in
                 [(&mut a, (spa, ma, tau_a), &mut done_a), (&mut b, (spb, mb, tau_b), &mut done_b)]
             {
-                match sim.command(&sp, &m, tau) {
-                    Ok(false) => {}
-                    Ok(true) => *done = Some(Ok(())),
-                    Err(e) => *done = Some(Err(e)),
-                }
+                settle(done, sim.command(&sp, &m, tau));
             }
         } else {
             sample(&mut a, &mut done_a);
