@@ -200,7 +200,8 @@ pub fn simulate_pair<C: Controller<f64>>(
             let (sa, sb) = rk4_step_pair((&fa, a.t, &a.s), (&fb, b.t, &b.s), dt);
             for (sim, s, done) in [(&mut a, sa, &mut done_a), (&mut b, sb, &mut done_b)] {
                 let te = sim.t + dt;
-                match sim.end_substep(&s, te) {
+                sim.steps += 1;
+                match sim.check_state(&s, te) {
                     Ok(_) => sim.end_period(s),
                     Err(e) => *done = Some(Err(e)),
                 }
@@ -232,8 +233,9 @@ struct Stepper<'a, 'c, C> {
     n_ctrl: usize,
     v_prev: Option<f64>,
     metrics: Metrics,
-    /// Samples after the initial one, integrator steps per sample.
+    /// Samples after the initial one.
     n: u64,
+    /// Integrator steps per sample.
     m: u64,
     dp_cfg: Dopri5Config<f64>,
     dp_h: f64,
@@ -430,7 +432,8 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
                             step(cfg.integrator, &sys, tj, &s, dt)
                         }
                     };
-                    if self.end_substep(&s, tj + dt)? {
+                    self.steps += 1;
+                    if self.check_state(&s, tj + dt)? {
                         break;
                     }
                 }
@@ -445,23 +448,17 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
                 s = out.state;
                 self.dp_h = out.next_h;
                 self.steps += u64::from(out.accepted);
-                if !s.is_finite() {
-                    return Err(SimError::NonFiniteState { t: t0 + cp, state: s.to_array() });
-                }
-                if s.theta.abs() > cfg.fall_angle {
-                    self.fall_time = Some(t0 + cp);
-                }
+                self.check_state(&s, t0 + cp)?;
             }
         }
         self.end_period(s);
         Ok(())
     }
 
-    /// Counts an integrator step that ended at `te` in state `s`: an error if `s` is not finite,
-    /// `true` (and the fall time noted) if the robot fell.
+    /// Checks the state `s` an integration ended in at `te`: an error if it is not finite, `true`
+    /// (and the fall time noted) if the robot fell.
     #[inline]
-    fn end_substep(&mut self, s: &State<f64>, te: f64) -> Result<bool, SimError> {
-        self.steps += 1;
+    fn check_state(&mut self, s: &State<f64>, te: f64) -> Result<bool, SimError> {
         if !s.is_finite() {
             return Err(SimError::NonFiniteState { t: te, state: s.to_array() });
         }
