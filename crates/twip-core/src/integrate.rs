@@ -4,15 +4,16 @@
 //! They live in the core (not in the simulator) so that firmware running an on-target closed loop
 //! integrates with exactly the same code. The steppers own neither the system nor a result buffer.
 
+use crate::lanes::Arith;
 use crate::{Real, State};
 
 /// A continuous-time system `s_dot = f(t, s)`: a pure function of time and state.
-pub trait System<T: Real> {
+pub trait System<T: Arith> {
     /// The time derivative of `s` at time `t`.
     fn derivative(&self, t: T, s: &State<T>) -> State<T>;
 }
 
-impl<T: Real, F: Fn(T, &State<T>) -> State<T>> System<T> for F {
+impl<T: Arith, F: Fn(T, &State<T>) -> State<T>> System<T> for F {
     fn derivative(&self, t: T, s: &State<T>) -> State<T> {
         self(t, s)
     }
@@ -32,13 +33,14 @@ pub enum Integrator {
 
 /// One classical RK4 step of size `h` from `(t, s)`.
 #[must_use]
-pub fn rk4_step<T: Real, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> State<T> {
-    let half = T::of(0.5);
+#[inline]
+pub fn rk4_step<T: Arith, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> State<T> {
+    let half = T::splat(0.5);
     let k1 = sys.derivative(t, s);
     let k2 = sys.derivative(t + half * h, &(*s + k1 * (half * h)));
     let k3 = sys.derivative(t + half * h, &(*s + k2 * (half * h)));
     let k4 = sys.derivative(t + h, &(*s + k3 * h));
-    *s + (k1 + (k2 + k3) * T::of(2.0) + k4) * (h / T::of(6.0))
+    *s + (k1 + (k2 + k3) * T::splat(2.0) + k4) * (h / T::splat(6.0))
 }
 
 /// Two independent RK4 steps of size `h`, `a` from `(ta, sa)` and `b` from `(tb, sb)`, computed

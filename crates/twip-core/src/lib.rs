@@ -42,12 +42,14 @@ pub mod design;
 pub mod error;
 pub mod fuzzy;
 pub mod integrate;
+pub mod lanes;
 pub mod linearize;
 pub mod model;
 pub mod params;
 pub mod real;
 pub mod reference;
 pub mod state;
+pub mod trig;
 
 pub use control::{Controller, Setpoint};
 pub use error::ParamError;

@@ -7,7 +7,8 @@
 //! The motor torque enters through `B = [1/r, -1]^T`; [`Model::accelerations`] also takes any
 //! generalized force `[f_x, f_theta]` (disturbances, friction, the fully actuated twin).
 
-use crate::{ParamError, Params, Pi, Real, State};
+use crate::lanes::Arith;
+use crate::{ParamError, Params, Pi, Real, State, trig};
 
 /// A 2×2 matrix, row-major.
 pub type Mat2<T> = [[T; 2]; 2];
@@ -52,7 +53,7 @@ impl<T: Real> Model<T> {
     /// Mass matrix `M(theta)`.
     #[must_use]
     pub fn mass_matrix(&self, theta: T) -> Mat2<T> {
-        let m12 = self.pi.pi2() * theta.cos();
+        let m12 = self.pi.pi2() * trig::sin_cos(theta).1;
         [[self.pi.pi1(), m12], [m12, self.pi.pi3()]]
     }
 
@@ -60,44 +61,48 @@ impl<T: Real> Model<T> {
     #[must_use]
     pub fn coriolis_matrix(&self, theta: T, theta_dot: T) -> Mat2<T> {
         let z = T::zero();
-        [[z, -self.pi.pi2() * theta.sin() * theta_dot], [z, z]]
+        [[z, -self.pi.pi2() * trig::sin_cos(theta).0 * theta_dot], [z, z]]
     }
 
     /// Gravity vector `G(q) = [0, -pi4 sin(theta)]`.
     #[must_use]
     pub fn gravity_vector(&self, theta: T) -> [T; 2] {
-        [T::zero(), -self.pi.pi4() * theta.sin()]
+        [T::zero(), -self.pi.pi4() * trig::sin_cos(theta).0]
     }
 
     /// Generalized accelerations `[x_ddot, theta_ddot]` under the generalized force `f`
     /// (`M q_ddot + C q_dot + G = f`).
     #[must_use]
+    #[inline(always)]
     pub fn accelerations(&self, s: &State<T>, f: [T; 2]) -> [T; 2] {
-        let (sn, cs) = s.theta.sin_cos();
-        let (p1, p2, p3, p4) = (self.pi.pi1(), self.pi.pi2(), self.pi.pi3(), self.pi.pi4());
-        let m12 = p2 * cs;
-        let rhs0 = f[0] + p2 * sn * s.theta_dot * s.theta_dot;
-        let rhs1 = f[1] + p4 * sn;
-        // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters. One division:
-        // the two solutions share the reciprocal (Cramer's rule).
-        let inv_det = T::one() / (self.pi1_pi3 - m12 * m12);
-        [(p3 * rhs0 - m12 * rhs1) * inv_det, (p1 * rhs1 - m12 * rhs0) * inv_det]
+        let (sn, cs) = trig::sin_cos(s.theta);
+        accelerations_of(&self.lumped(), (sn, cs), s.theta_dot, f)
+    }
+
+    /// `[pi1, pi2, pi3, pi4, pi1 pi3, 1/r]`, what [`accelerations_of`] and the torque input need.
+    #[inline(always)]
+    pub(crate) fn lumped(&self) -> [T; 6] {
+        let p = &self.pi;
+        [p.pi1(), p.pi2(), p.pi3(), p.pi4(), self.pi1_pi3, self.inv_radius]
     }
 
     /// Generalized force `B tau` of a motor torque.
     #[must_use]
+    #[inline(always)]
     pub fn torque_force(&self, tau: T) -> [T; 2] {
         [tau * self.inv_radius, -tau]
     }
 
     /// Time derivative of the state under motor torque `tau` [N·m] (the underactuated plant).
     #[must_use]
+    #[inline(always)]
     pub fn derivative(&self, s: &State<T>, tau: T) -> State<T> {
         self.derivative_generalized(s, self.torque_force(tau))
     }
 
     /// Time derivative of the state under a generalized force `f = [f_x \[N\], f_theta [N·m]]`.
     #[must_use]
+    #[inline(always)]
     pub fn derivative_generalized(&self, s: &State<T>, f: [T; 2]) -> State<T> {
         let [xdd, tdd] = self.accelerations(s, f);
         State::new(s.x_dot, s.theta_dot, xdd, tdd)
@@ -113,7 +118,7 @@ impl<T: Real> Model<T> {
             * (m[0][0] * s.x_dot * s.x_dot
                 + T::of(2.0) * m[0][1] * s.x_dot * s.theta_dot
                 + m[1][1] * s.theta_dot * s.theta_dot);
-        kin + self.pi.pi4() * s.theta.cos()
+        kin + self.pi.pi4() * trig::sin_cos(s.theta).1
     }
 
     /// The regressor `Y(q, q_dot, q_dot_r, q_ddot_r)` (2×4) with
@@ -121,13 +126,28 @@ impl<T: Real> Model<T> {
     /// enter.
     #[must_use]
     pub fn regressor(theta: T, theta_dot: T, q_dot_r: [T; 2], q_ddot_r: [T; 2]) -> [[T; 4]; 2] {
-        let (sn, cs) = theta.sin_cos();
+        let (sn, cs) = trig::sin_cos(theta);
         let z = T::zero();
         [
             [q_ddot_r[0], cs * q_ddot_r[1] - sn * theta_dot * q_dot_r[1], z, z],
             [z, cs * q_ddot_r[0], q_ddot_r[1], -sn],
         ]
     }
+}
+
+/// The accelerations of eqs 4.3/4.4 from the lumped parameters `[pi1, pi2, pi3, pi4, pi1 pi3, _]`,
+/// `(sin theta, cos theta)`, `theta_dot` and the generalized force: one kernel for one run
+/// ([`Model::accelerations`]) and for two runs in lanes ([`crate::lanes::ModelX2`]).
+#[inline(always)]
+pub(crate) fn accelerations_of<L: Arith>(p: &[L; 6], (sn, cs): (L, L), theta_dot: L, f: [L; 2]) -> [L; 2] {
+    let [p1, p2, p3, p4, pi1_pi3, _] = *p;
+    let m12 = p2 * cs;
+    let rhs0 = f[0] + p2 * sn * theta_dot * theta_dot;
+    let rhs1 = f[1] + p4 * sn;
+    // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters. One division:
+    // the two solutions share the reciprocal (Cramer's rule).
+    let inv_det = L::splat(1.0) / (pi1_pi3 - m12 * m12);
+    [(p3 * rhs0 - m12 * rhs1) * inv_det, (p1 * rhs1 - m12 * rhs0) * inv_det]
 }
 
 /// `Y pi` for a 2×4 regressor and a parameter vector.

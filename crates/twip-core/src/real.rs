@@ -1,15 +1,20 @@
 //! The floating-point abstraction the core is generic over.
 
+use crate::lanes::Arith;
 use num_traits::{Float, FloatConst};
 
 /// A floating-point scalar the core computes in: `f32` on a microcontroller, `f64` in simulation.
 ///
-/// All transcendental functions come from [`num_traits::Float`], which uses `libm` in `no_std`.
-pub trait Real: Float + FloatConst + Default + core::fmt::Debug + Send + Sync + 'static {
+/// All transcendental functions come from [`num_traits::Float`], which uses `libm` in `no_std`,
+/// except [`Real::fast_sin_cos`] (see [`crate::trig`]).
+pub trait Real: Float + FloatConst + Arith + Default + core::fmt::Debug + Send + Sync + 'static {
     /// Converts an `f64` constant into this type (rounding to nearest for `f32`).
     fn of(v: f64) -> Self;
     /// Converts this value to `f64` (exact for both implementations).
     fn to_f64(self) -> f64;
+    /// `(sin self, cos self)` together: [`crate::trig`]'s polynomials for `f64` near the upright,
+    /// [`Float::sin_cos`] otherwise and for `f32`.
+    fn fast_sin_cos(self) -> (Self, Self);
 }
 
 impl Real for f32 {
@@ -21,6 +26,10 @@ impl Real for f32 {
     fn to_f64(self) -> f64 {
         self as f64
     }
+    #[inline(always)]
+    fn fast_sin_cos(self) -> (Self, Self) {
+        Float::sin_cos(self)
+    }
 }
 
 impl Real for f64 {
@@ -31,6 +40,10 @@ impl Real for f64 {
     #[inline(always)]
     fn to_f64(self) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn fast_sin_cos(self) -> (Self, Self) {
+        crate::trig::sin_cos_f64(self)
     }
 }
 

@@ -1,6 +1,7 @@
 //! The plant state `[x, theta, x_dot, theta_dot]`.
 
 use crate::Real;
+use crate::lanes::Arith;
 use core::ops::{Add, Mul, Sub};
 
 /// State of the robot, in the fixed order `[x, theta, x_dot, theta_dot]`.
@@ -16,13 +17,15 @@ pub struct State<T> {
     pub theta_dot: T,
 }
 
-impl<T: Real> State<T> {
+impl<T> State<T> {
     /// A state from its four components.
     #[must_use]
     pub const fn new(x: T, theta: T, x_dot: T, theta_dot: T) -> Self {
         Self { x, theta, x_dot, theta_dot }
     }
+}
 
+impl<T: Real> State<T> {
     /// At rest, upright, at the origin.
     #[must_use]
     pub fn upright() -> Self {
@@ -65,7 +68,7 @@ impl<T: Real> State<T> {
     }
 }
 
-impl<T: Real> Add for State<T> {
+impl<T: Arith> Add for State<T> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
@@ -73,7 +76,7 @@ impl<T: Real> Add for State<T> {
     }
 }
 
-impl<T: Real> Sub for State<T> {
+impl<T: Arith> Sub for State<T> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
@@ -81,7 +84,7 @@ impl<T: Real> Sub for State<T> {
     }
 }
 
-impl<T: Real> Mul<T> for State<T> {
+impl<T: Arith> Mul<T> for State<T> {
     type Output = Self;
     #[inline]
     fn mul(self, k: T) -> Self {

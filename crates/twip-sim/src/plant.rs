@@ -123,11 +123,11 @@ impl Plant {
         let p = self.model.params();
         let pi = self.model.pi();
         let a = self.slope;
-        let (sa, ca) = (s.theta + a).sin_cos();
+        let (sa, ca) = twip_core::trig::sin_cos(s.theta + a);
         let m12 = pi.pi2() * ca;
         let rhs0 = f[0] + pi.pi2() * sa * s.theta_dot * s.theta_dot
             - (p.wheel_mass + p.body_mass) * p.gravity * a.sin();
-        let rhs1 = f[1] + pi.pi4() * s.theta.sin();
+        let rhs1 = f[1] + pi.pi4() * twip_core::trig::sin_cos(s.theta).0;
         let det = pi.pi1() * pi.pi3() - m12 * m12;
         [(pi.pi3() * rhs0 - m12 * rhs1) / det, (pi.pi1() * rhs1 - m12 * rhs0) / det]
     }

@@ -10,6 +10,7 @@ use crate::scenario::Scenario;
 use crate::signal::TorqueSignal;
 use crate::trajectory::Trajectory;
 use twip_core::integrate::{Dopri5Config, StepError, dopri5_advance, euler_step, rk4_step, rk4_step_pair};
+use twip_core::lanes::{Arith, F64x2, ModelX2};
 use twip_core::{Controller, Integrator, Model, Reference, Setpoint, State};
 
 /// Timing and termination settings of a run.
@@ -194,10 +195,24 @@ pub fn simulate_pair<C: Controller<f64>>(
         if both && a.single_rk4_step() && b.single_rk4_step() {
             // The common case: both periods are one RK4 step, interleaved stage by stage
             // (`rk4_step_pair`, bit for bit the two `rk4_step`s of `advance`).
-            let fa = |t: f64, x: &State<f64>| a.derivative(t, x);
-            let fb = |t: f64, x: &State<f64>| b.derivative(t, x);
             let dt = a.setup.config.dt;
-            let (sa, sb) = rk4_step_pair((&fa, a.t, &a.s), (&fb, b.t, &b.s), dt);
+            let (sa, sb) = if let (Some(tau_a), Some(tau_b)) = (a.bare_torque(), b.bare_torque()) {
+                // Both bare plants under a torque: one RK4 step of two-lane vectors
+                // (`twip_core::lanes`), each lane bit for bit its own `rk4_step`.
+                let models = ModelX2::new(&a.setup.plant.model, &b.setup.plant.model);
+                let tau = F64x2::new(tau_a, tau_b);
+                let s = rk4_step(
+                    &models.under(tau),
+                    F64x2::new(a.t, b.t),
+                    &ModelX2::join(&a.s, &b.s),
+                    F64x2::splat(dt),
+                );
+                ModelX2::split(&s)
+            } else {
+                let fa = |t: f64, x: &State<f64>| a.derivative(t, x);
+                let fb = |t: f64, x: &State<f64>| b.derivative(t, x);
+                rk4_step_pair((&fa, a.t, &a.s), (&fb, b.t, &b.s), dt)
+            };
             for (sim, s, done) in [(&mut a, sa, &mut done_a), (&mut b, sb, &mut done_b)] {
                 let te = sim.t + dt;
                 sim.steps += 1;
@@ -484,6 +499,16 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
         let setup = &mut self.setup;
         apply_events(&mut setup.plant, setup.events, &mut self.next_event, self.t);
         setup.config.integrator == Integrator::Rk4 && self.m == 1
+    }
+
+    /// The held motor torque when the plant is bare and closed-loop: then the plant's
+    /// derivative is exactly `Model::derivative` under it.
+    #[inline]
+    fn bare_torque(&self) -> Option<f64> {
+        match (self.setup.open_loop, self.held) {
+            (None, Command::Torque(tau)) if self.setup.plant.is_bare() => Some(tau),
+            _ => None,
+        }
     }
 
     /// The plant's derivative under the held command (or the open-loop signal), as [`advance`]

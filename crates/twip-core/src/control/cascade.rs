@@ -24,7 +24,7 @@ use super::spong::AdaptiveBound;
 use super::write_signals;
 use crate::fuzzy::{Activation, FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, FuzzyOutput};
 use crate::real::{clamp, sign};
-use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, linearize};
+use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, linearize, trig};
 
 /// Settings of [`AdaptiveRobustFuzzy`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -278,7 +278,7 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         let force = y_ddot_r * (pi1 + u) - self.k * sigma;
         let p1 = self.pi.pi1();
         let [ga, gb] = self.tilt_gain;
-        let v = force * (ga + gb * s.theta.cos());
+        let v = force * (ga + gb * trig::sin_cos(s.theta).1);
         // A non-finite measurement must not command a full lean: hold the upright instead.
         let v = if v.is_finite() { v } else { T::zero() };
         let theta_ref = clamp(v, -self.sin_max, self.sin_max).asin();

@@ -53,7 +53,7 @@
 
 use super::lqr::feedback_terms;
 use super::write_signals;
-use crate::{Controller, Linearization, Model, ParamError, Params, Real, Setpoint, State};
+use crate::{Controller, Linearization, Model, ParamError, Params, Real, Setpoint, State, trig};
 
 /// The linearized remainder `(A', B')` after the tilt has been linearized (module docs), for
 /// designing the outer loop on the controller's belief `nominal`.
@@ -118,7 +118,7 @@ impl<T: Real> FeedbackLinearization<T> {
         let pi = self.model.pi();
         let r = self.model.params().wheel_radius;
         let (p1, p2, p3, p4) = (pi.pi1(), pi.pi2(), pi.pi3(), pi.pi4());
-        let (sn, cs) = s.theta.sin_cos();
+        let (sn, cs) = trig::sin_cos(s.theta);
         let m12 = p2 * cs;
         let det = p1 * p3 - m12 * m12;
         let f = (p1 * p4 * sn - m12 * p2 * sn * s.theta_dot * s.theta_dot) / det;

@@ -93,7 +93,7 @@ impl SensorState {
         let (mut theta, mut theta_dot) = (s.theta, s.theta_dot);
         if let Some(imu) = c.imu {
             let gyro = s.theta_dot + imu.gyro_bias + self.gauss(imu.gyro_noise);
-            let (sn, cs) = s.theta.sin_cos();
+            let (sn, cs) = twip_core::trig::sin_cos(s.theta);
             let h = imu.height;
             // IMU acceleration in the world (x along the track, y up), minus gravity (0, -g).
             let ax = acc[0] + h * (acc[1] * cs - s.theta_dot * s.theta_dot * sn);

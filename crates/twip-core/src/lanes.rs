@@ -1,0 +1,261 @@
+//! Arithmetic shared by scalars and two-lane vectors, so one kernel serves one run or two.
+//!
+//! Monte Carlo sweeps advance two independent runs together. [`F64x2`] holds one value of each
+//! run; its operations are lane-wise IEEE operations (what SSE2 `addpd`, `mulpd`, `divpd` compute),
+//! so a kernel written once over [`Arith`] gives, per lane, bit for bit the scalar result while a
+//! core executes the pair in the instructions of one. The plant's accelerations
+//! ([`crate::Model`]), the sine/cosine polynomials ([`crate::trig`]) and the RK4 step
+//! ([`crate::integrate::rk4_step`]) are such kernels.
+//!
+//! ```
+//! use twip_core::lanes::F64x2;
+//! let a = F64x2::new(1.0, 2.0) * F64x2::new(3.0, 0.5) + F64x2::new(0.25, 0.0);
+//! assert_eq!(a.lanes(), [3.25, 1.0]);
+//! ```
+
+use crate::integrate::System;
+use crate::model::accelerations_of;
+use crate::trig::sin_cos_f64x2;
+use crate::{Model, State};
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// The operations a kernel needs: `+ - * /`, negation and constants.
+pub trait Arith:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+{
+    /// The constant `v` (rounded to nearest for `f32`), in every lane.
+    fn splat(v: f64) -> Self;
+}
+
+impl Arith for f64 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        v
+    }
+}
+
+impl Arith for f32 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        v as f32
+    }
+}
+
+/// Two `f64` lanes, one per run; every operation acts lane by lane.
+#[derive(Clone, Copy)]
+pub struct F64x2(imp::V);
+
+impl F64x2 {
+    /// The two lanes from two values.
+    #[inline(always)]
+    #[must_use]
+    pub fn new(a: f64, b: f64) -> Self {
+        Self(imp::new(a, b))
+    }
+
+    /// The two lanes as values.
+    #[inline(always)]
+    #[must_use]
+    pub fn lanes(self) -> [f64; 2] {
+        imp::lanes(self.0)
+    }
+}
+
+impl PartialEq for F64x2 {
+    fn eq(&self, o: &Self) -> bool {
+        self.lanes() == o.lanes()
+    }
+}
+
+impl core::fmt::Debug for F64x2 {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "F64x2({:?})", self.lanes())
+    }
+}
+
+impl Default for F64x2 {
+    fn default() -> Self {
+        Self::splat(0.0)
+    }
+}
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident) => {
+        impl $tr for F64x2 {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Self(imp::$f(self.0, o.0))
+            }
+        }
+    };
+}
+lanewise!(Add, add);
+lanewise!(Sub, sub);
+lanewise!(Mul, mul);
+lanewise!(Div, div);
+
+impl Neg for F64x2 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self(imp::neg(self.0))
+    }
+}
+
+mod imp {
+    //! A pair of `f64`, written lane by lane (the optimizer pairs them into SSE2/NEON operations).
+    pub(super) type V = [f64; 2];
+    #[inline(always)]
+    pub(super) fn new(a: f64, b: f64) -> V {
+        [a, b]
+    }
+    #[inline(always)]
+    pub(super) fn splat(v: f64) -> V {
+        [v, v]
+    }
+    #[inline(always)]
+    pub(super) fn lanes(v: V) -> [f64; 2] {
+        v
+    }
+    #[inline(always)]
+    pub(super) fn add(a: V, b: V) -> V {
+        [a[0] + b[0], a[1] + b[1]]
+    }
+    #[inline(always)]
+    pub(super) fn sub(a: V, b: V) -> V {
+        [a[0] - b[0], a[1] - b[1]]
+    }
+    #[inline(always)]
+    pub(super) fn mul(a: V, b: V) -> V {
+        [a[0] * b[0], a[1] * b[1]]
+    }
+    #[inline(always)]
+    pub(super) fn div(a: V, b: V) -> V {
+        [a[0] / b[0], a[1] / b[1]]
+    }
+    #[inline(always)]
+    pub(super) fn neg(a: V) -> V {
+        [-a[0], -a[1]]
+    }
+}
+
+impl Arith for F64x2 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self(imp::splat(v))
+    }
+}
+
+/// Two plants (two runs' true models) for the lanes of [`F64x2`]: the bare plant's derivative of
+/// both runs at once, each lane bit for bit [`Model::derivative`] of its model.
+///
+/// ```
+/// use twip_core::integrate::rk4_step;
+/// use twip_core::lanes::{F64x2, ModelX2};
+/// use twip_core::{Model, Params, State};
+/// let (a, mut p) = (Model::try_new(Params::paper()).unwrap(), Params::paper());
+/// p.body_mass = 0.8;
+/// let b = Model::try_new(p).unwrap();
+/// let (sa, sb) = (State::new(0.0, 0.1, 0.0, 0.0), State::new(1.0, -0.2, 0.3, 0.0));
+/// let tau = F64x2::new(0.01, -0.02);
+/// let pair = ModelX2::new(&a, &b);
+/// let s2 = rk4_step(&pair.under(tau), F64x2::splat(0.0), &ModelX2::join(&sa, &sb), F64x2::splat(1e-3));
+/// let (ra, rb) = ModelX2::split(&s2);
+/// assert_eq!(ra, rk4_step(&|_t, s: &State<f64>| a.derivative(s, 0.01), 0.0, &sa, 1e-3));
+/// assert_eq!(rb, rk4_step(&|_t, s: &State<f64>| b.derivative(s, -0.02), 0.0, &sb, 1e-3));
+/// # use twip_core::lanes::Arith;
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelX2 {
+    lumped: [F64x2; 6],
+}
+
+impl ModelX2 {
+    /// Lane 0 from `a`, lane 1 from `b`.
+    #[inline(always)]
+    #[must_use]
+    pub fn new(a: &Model<f64>, b: &Model<f64>) -> Self {
+        let (la, lb) = (a.lumped(), b.lumped());
+        let mut lumped = [F64x2::splat(0.0); 6];
+        for (l, (x, y)) in lumped.iter_mut().zip(la.into_iter().zip(lb)) {
+            *l = F64x2::new(x, y);
+        }
+        Self { lumped }
+    }
+
+    /// The derivative of both states under the motor torques `tau` (one per lane).
+    #[inline(always)]
+    #[must_use]
+    pub fn derivative(&self, s: &State<F64x2>, tau: F64x2) -> State<F64x2> {
+        let f = [tau * self.lumped[5], -tau];
+        let [xdd, tdd] = accelerations_of(&self.lumped, sin_cos_f64x2(s.theta), s.theta_dot, f);
+        State::new(s.x_dot, s.theta_dot, xdd, tdd)
+    }
+
+    /// The [`System`] of both plants under the held torques `tau`, for [`crate::integrate`].
+    #[inline(always)]
+    #[must_use]
+    pub fn under(&self, tau: F64x2) -> TorqueDriven<'_> {
+        TorqueDriven { models: self, tau }
+    }
+
+    /// Two states as one state of lanes.
+    #[inline(always)]
+    #[must_use]
+    pub fn join(a: &State<f64>, b: &State<f64>) -> State<F64x2> {
+        State::new(
+            F64x2::new(a.x, b.x),
+            F64x2::new(a.theta, b.theta),
+            F64x2::new(a.x_dot, b.x_dot),
+            F64x2::new(a.theta_dot, b.theta_dot),
+        )
+    }
+
+    /// A state of lanes as its two states.
+    #[inline(always)]
+    #[must_use]
+    pub fn split(s: &State<F64x2>) -> (State<f64>, State<f64>) {
+        let ([x0, x1], [t0, t1]) = (s.x.lanes(), s.theta.lanes());
+        let ([v0, v1], [w0, w1]) = (s.x_dot.lanes(), s.theta_dot.lanes());
+        (State::new(x0, t0, v0, w0), State::new(x1, t1, v1, w1))
+    }
+}
+
+/// Both plants of a [`ModelX2`] under held torques: a [`System`] over lanes (time-invariant).
+#[derive(Clone, Copy, Debug)]
+pub struct TorqueDriven<'a> {
+    models: &'a ModelX2,
+    tau: F64x2,
+}
+
+impl System<F64x2> for TorqueDriven<'_> {
+    #[inline(always)]
+    fn derivative(&self, _t: F64x2, s: &State<F64x2>) -> State<F64x2> {
+        self.models.derivative(s, self.tau)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_compute_what_scalars_compute() {
+        let (a, b) = (F64x2::new(0.1, -3.7), F64x2::new(7.3, 1e-3));
+        for (v, f) in [
+            (a + b, (|x: f64, y: f64| x + y) as fn(f64, f64) -> f64),
+            (a - b, |x, y| x - y),
+            (a * b, |x, y| x * y),
+            (a / b, |x, y| x / y),
+        ] {
+            for i in 0..2 {
+                assert_eq!(v.lanes()[i].to_bits(), f(a.lanes()[i], b.lanes()[i]).to_bits());
+            }
+        }
+        assert_eq!(-a, F64x2::new(-0.1, 3.7));
+        let z = -F64x2::new(0.0, f64::NAN);
+        assert!(z.lanes()[0].is_sign_negative() && z.lanes()[1].is_nan());
+        assert_eq!(F64x2::splat(2.5), F64x2::new(2.5, 2.5));
+    }
+}

@@ -1,0 +1,58 @@
+//! The fast `f64` sine/cosine of `twip_core::trig` against exact values.
+//!
+//! References: `tests/data/sincos_mpmath.csv`, written by `tools/reference/sincos_mpmath.py`
+//! (mpmath, 60 digits): for each `x` the correctly rounded `f64` of `sin x` / `cos x` and the
+//! residual `exact - rounded`, so the error of twip's value is known in ulps without rounding.
+//! Second check, over a million points: the platform's libm (glibc claims < 1 ulp), which may
+//! differ from a faithful result by at most 2 ulps together with ours.
+
+use twip_core::trig::sin_cos_f64;
+
+/// One unit in the last place at `v` (the spacing of f64 values just above |v|).
+fn ulp(v: f64) -> f64 {
+    let a = v.abs().max(f64::MIN_POSITIVE);
+    f64::from_bits(a.to_bits() + 1) - a
+}
+
+#[test]
+fn within_one_ulp_of_mpmath() {
+    let text = include_str!("data/sincos_mpmath.csv");
+    let (mut worst_s, mut worst_c, mut n) = (0.0_f64, 0.0_f64, 0);
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("number")).collect();
+        let (x, s_ref, s_res, c_ref, c_res) = (v[0], v[1], v[2], v[3], v[4]);
+        let (s, c) = sin_cos_f64(x);
+        // (computed - exact) in ulps, the difference to the rounded value taken exactly first.
+        let es = ((s - s_ref) - s_res).abs() / ulp(s_ref);
+        let ec = ((c - c_ref) - c_res).abs() / ulp(c_ref);
+        worst_s = worst_s.max(es);
+        worst_c = worst_c.max(ec);
+        n += 1;
+    }
+    println!("{n} points: worst sin error {worst_s:.3} ulp, cos {worst_c:.3} ulp");
+    assert_eq!(n, 2000);
+    assert!(worst_s <= 1.0 && worst_c <= 1.0, "sin {worst_s} cos {worst_c} ulp");
+}
+
+#[test]
+fn agrees_with_libm_over_a_million_points() {
+    // A fixed linear congruential sequence over [-pi/4, pi/4], plus the small angles of a
+    // balancing robot densely.
+    let mut state: u64 = 0x2026_1215;
+    let (mut worst, mut differ) = (0.0_f64, 0_u32);
+    for i in 0..1_000_000 {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let span = if i % 2 == 0 { core::f64::consts::FRAC_PI_4 } else { 0.2 };
+        let x = (2.0 * u - 1.0) * span;
+        let (s, c) = sin_cos_f64(x);
+        let (s0, c0) = (x.sin(), x.cos());
+        let e = ((s - s0).abs() / ulp(s0)).max((c - c0).abs() / ulp(c0));
+        if e > 0.0 {
+            differ += 1;
+        }
+        worst = worst.max(e);
+    }
+    println!("10^6 points: {differ} differ from libm in the last bit, worst {worst} ulp");
+    assert!(worst <= 1.0, "worst difference to libm {worst} ulp");
+}
