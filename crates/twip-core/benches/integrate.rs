@@ -3,6 +3,8 @@
 //! the adaptive integrator; with the default tolerances it takes one to a few substeps), in
 //! `f64` and `f32`; and RK4 steps chained one after the other (`rk4_step_chained`: the latency of
 //! a step, which is what a simulation pays, against the throughput of independent steps).
+//! Also: two runs' RK4 steps as one step of two-lane vectors (`f64x2/rk4_step_two_runs`, what
+//! Monte Carlo sweeps use) and `sin_cos` of `twip_core::trig` against the platform libm's.
 //!
 //! The torque is held during a step, as in the sampled-data loop. Each iteration starts from the
 //! next of 1024 pre-generated states (tilts within ±0.3 rad) and torques (±0.05 N·m). Run with
@@ -11,6 +13,7 @@
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
 use std::hint::black_box;
 use twip_core::integrate::{Dopri5Config, dopri5_advance, euler_step, rk4_step};
+use twip_core::lanes::{Arith, F64x2, ModelX2};
 use twip_core::{Model, Params, Real, State};
 
 /// Number of pre-generated inputs (a power of two: the index wraps with a mask).
@@ -88,6 +91,45 @@ fn steps<T: Real>(group: &mut BenchmarkGroup<'_, WallTime>, ty: &str) {
     });
 }
 
+/// Two runs (the paper's robot and a 20 % heavier one) stepped together in lanes, and the
+/// sine/cosine behind every derivative.
+fn two_runs(group: &mut BenchmarkGroup<'_, WallTime>) {
+    let a = Model::try_new(Params::<f64>::paper()).expect("paper parameters are valid");
+    let mut p = Params::<f64>::paper();
+    p.body_mass *= 1.2;
+    let b = Model::try_new(p).expect("valid parameters");
+    let models = ModelX2::new(&a, &b);
+    let xs = inputs::<f64>();
+    group.bench_function("f64x2/rk4_step_two_runs", |bch| {
+        let mut k = 0;
+        bch.iter(|| {
+            k = (k + 1) & (INPUTS - 1);
+            let ((sa, ta), (sb, tb)) = black_box((xs[k], xs[(k + 512) & (INPUTS - 1)]));
+            let s = rk4_step(
+                &models.under(F64x2::new(ta, tb)),
+                F64x2::splat(0.0),
+                &ModelX2::join(&sa, &sb),
+                F64x2::splat(1e-3),
+            );
+            ModelX2::split(&s)
+        });
+    });
+    group.bench_function("f64/sin_cos_twip", |bch| {
+        let mut k = 0;
+        bch.iter(|| {
+            k = (k + 1) & (INPUTS - 1);
+            twip_core::trig::sin_cos_f64(black_box(xs[k].0.theta))
+        });
+    });
+    group.bench_function("f64/sin_cos_libm", |bch| {
+        let mut k = 0;
+        bch.iter(|| {
+            k = (k + 1) & (INPUTS - 1);
+            black_box(xs[k].0.theta).sin_cos()
+        });
+    });
+}
+
 fn integrate(c: &mut Criterion) {
     // How much work one dopri5_advance is, for reading the timing (printed once).
     let model = Model::try_new(Params::<f64>::paper()).expect("paper parameters are valid");
@@ -107,6 +149,7 @@ fn integrate(c: &mut Criterion) {
     let mut g = c.benchmark_group("integrate");
     steps::<f64>(&mut g, "f64");
     steps::<f32>(&mut g, "f32");
+    two_runs(&mut g);
     g.finish();
 }
 

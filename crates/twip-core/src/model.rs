@@ -53,7 +53,7 @@ impl<T: Real> Model<T> {
     /// Mass matrix `M(theta)`.
     #[must_use]
     pub fn mass_matrix(&self, theta: T) -> Mat2<T> {
-        let m12 = self.pi.pi2() * trig::sin_cos(theta).1;
+        let m12 = self.pi.pi2() * trig::cos(theta);
         [[self.pi.pi1(), m12], [m12, self.pi.pi3()]]
     }
 
@@ -61,13 +61,13 @@ impl<T: Real> Model<T> {
     #[must_use]
     pub fn coriolis_matrix(&self, theta: T, theta_dot: T) -> Mat2<T> {
         let z = T::zero();
-        [[z, -self.pi.pi2() * trig::sin_cos(theta).0 * theta_dot], [z, z]]
+        [[z, -self.pi.pi2() * trig::sin(theta) * theta_dot], [z, z]]
     }
 
     /// Gravity vector `G(q) = [0, -pi4 sin(theta)]`.
     #[must_use]
     pub fn gravity_vector(&self, theta: T) -> [T; 2] {
-        [T::zero(), -self.pi.pi4() * trig::sin_cos(theta).0]
+        [T::zero(), -self.pi.pi4() * trig::sin(theta)]
     }
 
     /// Generalized accelerations `[x_ddot, theta_ddot]` under the generalized force `f`
@@ -118,7 +118,7 @@ impl<T: Real> Model<T> {
             * (m[0][0] * s.x_dot * s.x_dot
                 + T::of(2.0) * m[0][1] * s.x_dot * s.theta_dot
                 + m[1][1] * s.theta_dot * s.theta_dot);
-        kin + self.pi.pi4() * trig::sin_cos(s.theta).1
+        kin + self.pi.pi4() * trig::cos(s.theta)
     }
 
     /// The regressor `Y(q, q_dot, q_dot_r, q_ddot_r)` (2×4) with

@@ -15,6 +15,10 @@ pub trait Real: Float + FloatConst + Arith + Default + core::fmt::Debug + Send +
     /// `(sin self, cos self)` together: [`crate::trig`]'s polynomials for `f64` near the upright,
     /// [`Float::sin_cos`] otherwise and for `f32`.
     fn fast_sin_cos(self) -> (Self, Self);
+    /// `sin self` alone, as [`Real::fast_sin_cos`] computes it.
+    fn fast_sin(self) -> Self;
+    /// `cos self` alone, as [`Real::fast_sin_cos`] computes it.
+    fn fast_cos(self) -> Self;
 }
 
 impl Real for f32 {
@@ -30,6 +34,14 @@ impl Real for f32 {
     fn fast_sin_cos(self) -> (Self, Self) {
         Float::sin_cos(self)
     }
+    #[inline(always)]
+    fn fast_sin(self) -> Self {
+        Float::sin(self)
+    }
+    #[inline(always)]
+    fn fast_cos(self) -> Self {
+        Float::cos(self)
+    }
 }
 
 impl Real for f64 {
@@ -44,6 +56,14 @@ impl Real for f64 {
     #[inline(always)]
     fn fast_sin_cos(self) -> (Self, Self) {
         crate::trig::sin_cos_f64(self)
+    }
+    #[inline(always)]
+    fn fast_sin(self) -> Self {
+        crate::trig::sin_f64(self)
+    }
+    #[inline(always)]
+    fn fast_cos(self) -> Self {
+        crate::trig::cos_f64(self)
     }
 }
 

@@ -35,6 +35,34 @@ pub fn sin_cos<T: Real>(x: T) -> (T, T) {
     x.fast_sin_cos()
 }
 
+/// `sin x` alone, exactly the first of [`sin_cos`] (for `f32`, libm's `sinf` alone).
+#[inline(always)]
+#[must_use]
+pub fn sin<T: Real>(x: T) -> T {
+    x.fast_sin()
+}
+
+/// `cos x` alone, exactly the second of [`sin_cos`] (for `f32`, libm's `cosf` alone).
+#[inline(always)]
+#[must_use]
+pub fn cos<T: Real>(x: T) -> T {
+    x.fast_cos()
+}
+
+/// The first of [`sin_cos_f64`] (the unused polynomial is optimized away).
+#[inline(always)]
+#[must_use]
+pub fn sin_f64(x: f64) -> f64 {
+    if in_range(x) { polynomials(x).0 } else { num_traits::Float::sin(x) }
+}
+
+/// The second of [`sin_cos_f64`].
+#[inline(always)]
+#[must_use]
+pub fn cos_f64(x: f64) -> f64 {
+    if in_range(x) { polynomials(x).1 } else { num_traits::Float::cos(x) }
+}
+
 /// `(sin x, cos x)` for `f64`: the polynomials on `|x| <= pi/4`, the platform's otherwise.
 #[inline(always)]
 #[must_use]
@@ -100,6 +128,15 @@ mod tests {
             let (s0, c0) = num_traits::Float::sin_cos(x);
             assert!(s.to_bits() == s0.to_bits() || (s.is_nan() && s0.is_nan()), "{x}");
             assert!(c.to_bits() == c0.to_bits() || (c.is_nan() && c0.is_nan()), "{x}");
+        }
+    }
+
+    #[test]
+    fn sin_and_cos_alone_are_the_pair() {
+        for x in [0.0, -0.0, 0.3, -0.7, 0.785, 0.8, -2.0, 1e6, f64::NAN] {
+            let (s, c) = sin_cos_f64(x);
+            assert!(sin_f64(x).to_bits() == s.to_bits() || s.is_nan(), "{x}");
+            assert!(cos_f64(x).to_bits() == c.to_bits() || c.is_nan(), "{x}");
         }
     }
 

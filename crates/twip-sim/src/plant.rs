@@ -127,7 +127,7 @@ impl Plant {
         let m12 = pi.pi2() * ca;
         let rhs0 = f[0] + pi.pi2() * sa * s.theta_dot * s.theta_dot
             - (p.wheel_mass + p.body_mass) * p.gravity * a.sin();
-        let rhs1 = f[1] + pi.pi4() * twip_core::trig::sin_cos(s.theta).0;
+        let rhs1 = f[1] + pi.pi4() * twip_core::trig::sin(s.theta);
         let det = pi.pi1() * pi.pi3() - m12 * m12;
         [(pi.pi3() * rhs0 - m12 * rhs1) / det, (pi.pi1() * rhs1 - m12 * rhs0) / det]
     }

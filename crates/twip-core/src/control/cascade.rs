@@ -278,7 +278,7 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         let force = y_ddot_r * (pi1 + u) - self.k * sigma;
         let p1 = self.pi.pi1();
         let [ga, gb] = self.tilt_gain;
-        let v = force * (ga + gb * trig::sin_cos(s.theta).1);
+        let v = force * (ga + gb * trig::cos(s.theta));
         // A non-finite measurement must not command a full lean: hold the upright instead.
         let v = if v.is_finite() { v } else { T::zero() };
         let theta_ref = clamp(v, -self.sin_max, self.sin_max).asin();
