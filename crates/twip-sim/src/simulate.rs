@@ -263,6 +263,8 @@ struct Stepper<'a, 'c, C> {
     applied_prev: f64,
     next_event: usize,
     needs_accel: bool,
+    /// The sensors pass the true state through (checked once: sensors do not change in a run).
+    ideal_sensors: bool,
 }
 
 impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
@@ -296,6 +298,7 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
         let n_base = BASE_COLUMNS.len() + extra.len();
         let n_ctrl = n_base + names.len();
         let needs_accel = setup.sensors.needs_accelerations();
+        let ideal_sensors = setup.sensors.is_ideal();
         Self {
             traj,
             row: vec![0.0; n_ctrl + lyap_cols.len()],
@@ -317,6 +320,7 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
             applied_prev: 0.0,
             next_event: 0,
             needs_accel,
+            ideal_sensors,
             setup,
             controller,
         }
@@ -338,7 +342,7 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
         let cp = setup.config.control_period;
         let (t, s) = (self.t, self.s);
         let sp = setup.reference.at(t);
-        let measured = if setup.sensors.is_ideal() {
+        let measured = if self.ideal_sensors {
             s
         } else {
             let acc = if self.needs_accel {
