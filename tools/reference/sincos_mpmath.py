@@ -15,9 +15,13 @@ coefficients:
   end points and tiny values), each with the correctly rounded f64 sin/cos and the residual
   `exact - rounded` as a second f64, so the test can measure its error in ulps exactly.
 
+* The same for f32 (the microcontroller): 4 coefficients each, fitted the same way, rounded to
+  f32 (approximation error < 2^-27 relative, a sixteenth of an f32 ulp), and 2,000 f32 reference
+  points with the correctly rounded f32 values and residuals.
+
 Writes crates/twip-core/src/trig_coeffs.rs (the coefficients) and
-crates/twip-core/tests/data/sincos_mpmath.csv (the references); crates/twip-core/tests/trig.rs
-checks the f64 implementation against them (<= 1 ulp).
+crates/twip-core/tests/data/sincos_mpmath.csv, sincos_f32_mpmath.csv (the references);
+crates/twip-core/tests/trig.rs checks both implementations against them (<= 1 ulp).
 
 Versions: Python 3.11, mpmath 1.3.0.  Run from the repository root:
     python3 tools/reference/sincos_mpmath.py
@@ -37,18 +41,18 @@ def nodes(n):
     return [ZMAX * (1 + mp.cos(pi * (2 * k + 1) / (2 * n))) / 2 for k in range(n)]
 
 
-def fit(target, weight):
-    """Least-squares coefficients c_0..c_{DEG-1} of sum c_j z^j ~ target(z), weighted."""
+def fit(target, weight, deg=DEG):
+    """Least-squares coefficients c_0..c_{deg-1} of sum c_j z^j ~ target(z), weighted."""
     zs = nodes(400)
-    a = matrix(len(zs), DEG)
+    a = matrix(len(zs), deg)
     b = matrix(len(zs), 1)
     for i, z in enumerate(zs):
         w = weight(z)
-        for j in range(DEG):
+        for j in range(deg):
             a[i, j] = w * z**j
         b[i] = w * target(z)
     c, _ = qr_solve(a, b)
-    return [c[j] for j in range(DEG)]
+    return [c[j] for j in range(deg)]
 
 
 def s_target(z):
@@ -61,11 +65,21 @@ def c_target(z):
     return (cos(x) - 1 + z / 2) / z**2 if z > mpf("1e-30") else mpf(1) / 24
 
 
+def f32(v):
+    """v rounded to the nearest f32, as a Python float (exact)."""
+    return struct.unpack("<f", struct.pack("<f", float(v)))[0]
+
+
 # Weights turn the error of the polynomial into the relative error of sin / cos.
-s = fit(s_target, lambda z: (z ** mpf(1.5)) / sin(mp.sqrt(z)) if z > 0 else mpf(0))
-c = fit(c_target, lambda z: z**2 / cos(mp.sqrt(z)))
+s_weight = lambda z: (z ** mpf(1.5)) / sin(mp.sqrt(z)) if z > 0 else mpf(0)  # noqa: E731
+c_weight = lambda z: z**2 / cos(mp.sqrt(z))  # noqa: E731
+s = fit(s_target, s_weight)
+c = fit(c_target, c_weight)
 s64 = [float(v) for v in s]
 c64 = [float(v) for v in c]
+DEG32 = 4
+s32 = [f32(v) for v in fit(s_target, s_weight, DEG32)]
+c32 = [f32(v) for v in fit(c_target, c_weight, DEG32)]
 
 
 def poly(cs, z):
@@ -75,18 +89,25 @@ def poly(cs, z):
     return acc
 
 
-worst_s = worst_c = mpf(0)
-for k in range(20001):
-    x = (pi / 4) * k / 20000
-    if x == 0:
-        continue
-    z = x * x
-    es = abs(x + x**3 * poly(s64, z) - sin(x)) / sin(x)
-    ec = abs(1 - z / 2 + z**2 * poly(c64, z) - cos(x)) / cos(x)
-    worst_s, worst_c = max(worst_s, es), max(worst_c, ec)
-print(f"rounded-coefficient approximation error: sin {float(worst_s):.3e}, cos {float(worst_c):.3e}"
+def worst(sc, cc):
+    worst_s = worst_c = mpf(0)
+    for k in range(1, 20001):
+        x = (pi / 4) * k / 20000
+        z = x * x
+        es = abs(x + x**3 * poly(sc, z) - sin(x)) / sin(x)
+        ec = abs(1 - z / 2 + z**2 * poly(cc, z) - cos(x)) / cos(x)
+        worst_s, worst_c = max(worst_s, es), max(worst_c, ec)
+    return worst_s, worst_c
+
+
+worst_s, worst_c = worst(s64, c64)
+print(f"f64 rounded-coefficient approximation error: sin {float(worst_s):.3e}, cos {float(worst_c):.3e}"
       f" relative (2^-56 = {2.0**-56:.3e})")
 assert worst_s < mpf(2) ** -56 and worst_c < mpf(2) ** -56
+worst_s32, worst_c32 = worst(s32, c32)
+print(f"f32 rounded-coefficient approximation error: sin {float(worst_s32):.3e}, cos {float(worst_c32):.3e}"
+      f" relative (2^-27 = {2.0**-27:.3e})")
+assert worst_s32 < mpf(2) ** -27 and worst_c32 < mpf(2) ** -27
 
 
 def hexf(v):
@@ -105,6 +126,16 @@ with open("crates/twip-core/src/trig_coeffs.rs", "w") as f:
     f.write("pub(crate) const COS: [f64; %d] = [\n" % DEG)
     for v in c64:
         f.write(f"    f64::from_bits({hexf(v)}), // {v!r}\n")
+    f.write("];\n\n")
+    f.write(f"// f32: sin {float(worst_s32):.3e}, cos {float(worst_c32):.3e} relative.\n")
+    f.write("/// `S` for `f32` (each value exactly an `f32`), lowest power first.\n")
+    f.write("pub(crate) const SIN_F32: [f32; %d] = [\n" % DEG32)
+    for v in s32:
+        f.write(f"    f32::from_bits(0x{struct.unpack('<I', struct.pack('<f', v))[0]:08x}), // {v!r}\n")
+    f.write("];\n\n/// `C` for `f32`, lowest power first.\n")
+    f.write("pub(crate) const COS_F32: [f32; %d] = [\n" % DEG32)
+    for v in c32:
+        f.write(f"    f32::from_bits(0x{struct.unpack('<I', struct.pack('<f', v))[0]:08x}), // {v!r}\n")
     f.write("];\n")
 
 xs = [0.0, 5e-324, 1e-300, 1e-8, -1e-8, 1e-3, float(pi / 4), -float(pi / 4)]
@@ -117,3 +148,15 @@ with open("crates/twip-core/tests/data/sincos_mpmath.csv", "w") as f:
         sr, cr = float(sx), float(cx)
         f.write(f"{x!r},{sr!r},{float(sx - mpf(sr))!r},{cr!r},{float(cx - mpf(cr))!r}\n")
 print(f"wrote {len(xs)} reference points")
+
+xs32 = [0.0, f32(1e-30), f32(1e-4), f32(-1e-4), f32(pi / 4), f32(-pi / 4)]
+xs32 = [x for x in xs32 if abs(x) <= float(pi / 4)]
+while len(xs32) < 2000:
+    xs32.append(f32(random.uniform(-float(pi / 4), float(pi / 4))))
+with open("crates/twip-core/tests/data/sincos_f32_mpmath.csv", "w") as f:
+    f.write("x,sin,sin_residual,cos,cos_residual\n")
+    for x in xs32:
+        sx, cx = sin(mpf(x)), cos(mpf(x))
+        sr, cr = f32(sx), f32(cx)
+        f.write(f"{x!r},{sr!r},{float(sx - mpf(sr))!r},{cr!r},{float(cx - mpf(cr))!r}\n")
+print(f"wrote {len(xs32)} f32 reference points")

@@ -12,8 +12,8 @@ pub trait Real: Float + FloatConst + Arith + Default + core::fmt::Debug + Send +
     fn of(v: f64) -> Self;
     /// Converts this value to `f64` (exact for both implementations).
     fn to_f64(self) -> f64;
-    /// `(sin self, cos self)` together: [`crate::trig`]'s polynomials for `f64` near the upright,
-    /// [`Float::sin_cos`] otherwise and for `f32`.
+    /// `(sin self, cos self)` together: [`crate::trig`]'s polynomials near the upright,
+    /// [`Float::sin_cos`] elsewhere.
     fn fast_sin_cos(self) -> (Self, Self);
     /// `sin self` alone, as [`Real::fast_sin_cos`] computes it.
     fn fast_sin(self) -> Self;
@@ -32,15 +32,15 @@ impl Real for f32 {
     }
     #[inline(always)]
     fn fast_sin_cos(self) -> (Self, Self) {
-        Float::sin_cos(self)
+        crate::trig::sin_cos_f32(self)
     }
     #[inline(always)]
     fn fast_sin(self) -> Self {
-        Float::sin(self)
+        crate::trig::sin_f32(self)
     }
     #[inline(always)]
     fn fast_cos(self) -> Self {
-        Float::cos(self)
+        crate::trig::cos_f32(self)
     }
 }
 

@@ -11,9 +11,11 @@
 //! The coefficients are fitted and checked by `tools/reference/sincos_mpmath.py` (approximation
 //! error below 6.4e-18 relative, a twentieth of an ulp); the `f64` results are within 1 ulp of the
 //! exact values (`tests/trig.rs`, against 2,000 mpmath references and 10^6 points against the
-//! platform's libm). Outside `pi/4`, at zero, and for non-finite input, [`num_traits::Float::sin_cos`] is
-//! used (the platform libm with `std`, the `libm` crate without). `f32` always uses
-//! `Float::sin_cos`, so the microcontroller's results are those of `libm`.
+//! platform's libm). `f32` (the microcontroller) has its own degree-3 polynomials in `z`
+//! (approximation error below 3.7e-9 relative) evaluated by Horner's rule in `f32`: on a
+//! Cortex-M4F they are about twenty single-precision FPU instructions, where `libm`'s `sinf` and
+//! `cosf` compute in software `f64`. Outside `pi/4`, at zero, and for non-finite input,
+//! [`num_traits::Float::sin_cos`] is used (the platform libm with `std`, the `libm` crate without).
 //!
 //! ```
 //! let (s, c) = twip_core::trig::sin_cos(0.5_f64);
@@ -35,14 +37,14 @@ pub fn sin_cos<T: Real>(x: T) -> (T, T) {
     x.fast_sin_cos()
 }
 
-/// `sin x` alone, exactly the first of [`sin_cos`] (for `f32`, libm's `sinf` alone).
+/// `sin x` alone, exactly the first of [`sin_cos`].
 #[inline(always)]
 #[must_use]
 pub fn sin<T: Real>(x: T) -> T {
     x.fast_sin()
 }
 
-/// `cos x` alone, exactly the second of [`sin_cos`] (for `f32`, libm's `cosf` alone).
+/// `cos x` alone, exactly the second of [`sin_cos`].
 #[inline(always)]
 #[must_use]
 pub fn cos<T: Real>(x: T) -> T {
@@ -68,6 +70,46 @@ pub fn cos_f64(x: f64) -> f64 {
 #[must_use]
 pub fn sin_cos_f64(x: f64) -> (f64, f64) {
     if in_range(x) { polynomials(x) } else { num_traits::Float::sin_cos(x) }
+}
+
+/// `(sin x, cos x)` for `f32`: its polynomials on `|x| <= pi/4`, libm's otherwise.
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_f32(x: f32) -> (f32, f32) {
+    if in_range_f32(x) { polynomials_f32(x) } else { num_traits::Float::sin_cos(x) }
+}
+
+/// The first of [`sin_cos_f32`].
+#[inline(always)]
+#[must_use]
+pub fn sin_f32(x: f32) -> f32 {
+    if in_range_f32(x) { polynomials_f32(x).0 } else { num_traits::Float::sin(x) }
+}
+
+/// The second of [`sin_cos_f32`].
+#[inline(always)]
+#[must_use]
+pub fn cos_f32(x: f32) -> f32 {
+    if in_range_f32(x) { polynomials_f32(x).1 } else { num_traits::Float::cos(x) }
+}
+
+#[inline(always)]
+fn in_range_f32(x: f32) -> bool {
+    x.abs() <= core::f32::consts::FRAC_PI_4 && x != 0.0
+}
+
+/// The `f32` polynomials at `x` (`|x| <= pi/4`): Horner's rule, fewest operations.
+#[inline(always)]
+fn polynomials_f32(x: f32) -> (f32, f32) {
+    let (s, c) = (&coeffs::SIN_F32, &coeffs::COS_F32);
+    let z = x * x;
+    let ps = s[0] + z * (s[1] + z * (s[2] + z * s[3]));
+    let pc = c[0] + z * (c[1] + z * (c[2] + z * c[3]));
+    let sin = x + (x * z) * ps;
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cos = w + (((1.0 - w) - hz) + (z * z) * pc);
+    (sin, cos)
 }
 
 /// [`sin_cos_f64`] of each lane: both lanes through the polynomials at once when both are within
@@ -128,6 +170,21 @@ mod tests {
             let (s0, c0) = num_traits::Float::sin_cos(x);
             assert!(s.to_bits() == s0.to_bits() || (s.is_nan() && s0.is_nan()), "{x}");
             assert!(c.to_bits() == c0.to_bits() || (c.is_nan() && c0.is_nan()), "{x}");
+        }
+    }
+
+    #[test]
+    fn f32_falls_back_outside_the_range_and_keeps_signs() {
+        for x in [0.8_f32, -1.0, 3.0, 1e6, f32::INFINITY, f32::NAN, 0.0, -0.0] {
+            let (s, c) = sin_cos_f32(x);
+            let (s0, c0) = num_traits::Float::sin_cos(x);
+            assert!(s.to_bits() == s0.to_bits() || (s.is_nan() && s0.is_nan()), "{x}");
+            assert!(c.to_bits() == c0.to_bits() || (c.is_nan() && c0.is_nan()), "{x}");
+        }
+        for x in [1e-30_f32, 0.1, 0.5, core::f32::consts::FRAC_PI_4] {
+            assert_eq!(sin_cos_f32(x).0, -sin_cos_f32(-x).0);
+            assert_eq!(sin_cos_f32(x).1, sin_cos_f32(-x).1);
+            assert_eq!((sin_f32(x), cos_f32(x)), sin_cos_f32(x));
         }
     }
 

@@ -23,3 +23,20 @@ pub(crate) const COS: [f64; 7] = [
     f64::from_bits(0xbda93931c51f80fd), // -1.1470281460840009e-11
     f64::from_bits(0x3d2aab9e984c50a7), // 4.737612740574513e-14
 ];
+
+// f32: sin 3.639e-09, cos 6.935e-10 relative.
+/// `S` for `f32` (each value exactly an `f32`), lowest power first.
+pub(crate) const SIN_F32: [f32; 4] = [
+    f32::from_bits(0xbe2aaaab), // -0.1666666716337204
+    f32::from_bits(0x3c088884), // 0.008333329111337662
+    f32::from_bits(0xb95007b6), // -0.0001983929832931608
+    f32::from_bits(0x36366706), // 2.7180080905964132e-06
+];
+
+/// `C` for `f32`, lowest power first.
+pub(crate) const COS_F32: [f32; 4] = [
+    f32::from_bits(0x3d2aaaab), // 0.0416666679084301
+    f32::from_bits(0xbab60b5c), // -0.0013888883404433727
+    f32::from_bits(0x37d00860), // 2.4799432139843702e-05
+    f32::from_bits(0xb4920c82), // -2.720371981013159e-07
+];

@@ -1,12 +1,13 @@
-//! The fast `f64` sine/cosine of `twip_core::trig` against exact values.
+//! The fast sine/cosine of `twip_core::trig` (`f64` and `f32`) against exact values.
 //!
-//! References: `tests/data/sincos_mpmath.csv`, written by `tools/reference/sincos_mpmath.py`
-//! (mpmath, 60 digits): for each `x` the correctly rounded `f64` of `sin x` / `cos x` and the
-//! residual `exact - rounded`, so the error of twip's value is known in ulps without rounding.
-//! Second check, over a million points: the platform's libm (glibc claims < 1 ulp), which may
-//! differ from a faithful result by at most 2 ulps together with ours.
+//! References: `tests/data/sincos_mpmath.csv` and `sincos_f32_mpmath.csv`, written by
+//! `tools/reference/sincos_mpmath.py` (mpmath, 60 digits): for each `x` the correctly rounded
+//! value of `sin x` / `cos x` in that type and the residual `exact - rounded` (as `f64`), so the
+//! error of twip's value is known in ulps without rounding. Second check, over a million points:
+//! the platform's libm (glibc's `sin`/`cos` claim < 1 ulp), which together with a result within
+//! 1 ulp of the exact value may differ from ours by at most 1 ulp.
 
-use twip_core::trig::sin_cos_f64;
+use twip_core::trig::{sin_cos_f32, sin_cos_f64};
 
 /// One unit in the last place at `v` (the spacing of f64 values just above |v|).
 fn ulp(v: f64) -> f64 {
@@ -55,4 +56,54 @@ fn agrees_with_libm_over_a_million_points() {
     }
     println!("10^6 points: {differ} differ from libm in the last bit, worst {worst} ulp");
     assert!(worst <= 1.0, "worst difference to libm {worst} ulp");
+}
+
+/// One unit in the last place of an `f32` at `v`, as `f64`.
+fn ulp32(v: f32) -> f64 {
+    let a = v.abs().max(f32::MIN_POSITIVE);
+    f64::from(f32::from_bits(a.to_bits() + 1)) - f64::from(a)
+}
+
+#[test]
+fn f32_within_one_ulp_of_mpmath() {
+    let text = include_str!("data/sincos_f32_mpmath.csv");
+    let (mut worst_s, mut worst_c, mut n) = (0.0_f64, 0.0_f64, 0);
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("number")).collect();
+        let (x, s_ref, s_res, c_ref, c_res) = (v[0] as f32, v[1] as f32, v[2], v[3] as f32, v[4]);
+        assert_eq!(f64::from(x), v[0], "the references are f32 values");
+        let (s, c) = sin_cos_f32(x);
+        // (computed - exact) in ulps: f32 differences are exact in f64.
+        let es = ((f64::from(s) - f64::from(s_ref)) - s_res).abs() / ulp32(s_ref);
+        let ec = ((f64::from(c) - f64::from(c_ref)) - c_res).abs() / ulp32(c_ref);
+        worst_s = worst_s.max(es);
+        worst_c = worst_c.max(ec);
+        n += 1;
+    }
+    println!("{n} f32 points: worst sin error {worst_s:.3} ulp, cos {worst_c:.3} ulp");
+    assert_eq!(n, 2000);
+    assert!(worst_s <= 1.0 && worst_c <= 1.0, "sin {worst_s} cos {worst_c} ulp");
+}
+
+#[test]
+fn f32_against_f64_over_a_million_points() {
+    // The f64 functions, rounded to f32, are the correctly rounded f32 results except within
+    // about 1e-9 relative of a rounding boundary: ours may differ from them by at most 1 ulp.
+    let mut state: u64 = 0x2026_1215;
+    let (mut worst, mut differ) = (0.0_f64, 0_u32);
+    for _ in 0..1_000_000 {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let u = (state >> 40) as f32 / (1u32 << 24) as f32;
+        let x = (2.0 * u - 1.0) * core::f32::consts::FRAC_PI_4;
+        let (s, c) = sin_cos_f32(x);
+        let (s0, c0) = (f64::from(x).sin() as f32, f64::from(x).cos() as f32);
+        let e = ((f64::from(s) - f64::from(s0)).abs() / ulp32(s0))
+            .max((f64::from(c) - f64::from(c0)).abs() / ulp32(c0));
+        if e > 0.0 {
+            differ += 1;
+        }
+        worst = worst.max(e);
+    }
+    println!("10^6 f32 points: {differ} differ from the rounded f64 value, worst {worst} ulp");
+    assert!(worst <= 1.0, "worst difference {worst} ulp");
 }

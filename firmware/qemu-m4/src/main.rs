@@ -174,6 +174,12 @@ fn sin_cos<T: Real>(x: T) -> T {
     s + c
 }
 
+/// `twip_core::trig::sin_cos`: the polynomials the model and the controllers use near the upright.
+fn trig_sin_cos<T: Real>(x: T) -> T {
+    let (s, c) = twip_core::trig::sin_cos(x);
+    s + c
+}
+
 fn asin<T: Real>(x: T) -> T {
     x.asin()
 }
@@ -278,6 +284,7 @@ fn run() -> Result<(), Failure> {
     let mut n_reference = Samples::new("reference_min_jerk");
     let mut n_rk4 = Samples::new("plant_rk4_step");
     let mut n_sincos = Samples::new("real_sin_cos(theta)");
+    let mut n_trig = Samples::new("trig_sin_cos(theta)");
     let mut n_asin = Samples::new("real_asin(theta)");
     let mut n_sqrt = Samples::new("real_sqrt(1+theta)");
     let mut n_min = Samples::new("real_min(theta;1)");
@@ -308,6 +315,7 @@ fn run() -> Result<(), Failure> {
                 },
             ));
             n_sincos.push(scalar_cost(&ic, sin_cos, s.theta));
+            n_trig.push(scalar_cost(&ic, trig_sin_cos, s.theta));
             n_asin.push(scalar_cost(&ic, asin, s.theta));
             n_sqrt.push(scalar_cost(&ic, sqrt, 1.0 + s.theta));
             n_min.push(scalar_cost(&ic, min, s.theta));
@@ -390,6 +398,7 @@ fn run() -> Result<(), Failure> {
         &mut n_reference,
         &mut n_rk4,
         &mut n_sincos,
+        &mut n_trig,
         &mut n_asin,
         &mut n_sqrt,
         &mut n_min,
