@@ -2,8 +2,10 @@
 //!
 //! Monte Carlo sweeps advance two independent runs together. [`F64x2`] holds one value of each
 //! run; its operations are lane-wise IEEE operations (what SSE2 `addpd`, `mulpd`, `divpd` compute),
-//! so a kernel written once over [`Arith`] gives, per lane, bit for bit the scalar result while a
-//! core executes the pair in the instructions of one. The plant's accelerations
+//! so a kernel written once over [`Arith`] gives, per lane, bit for bit the scalar result, and
+//! the optimizer can compute both lanes with one vector instruction per operation (how well it
+//! does is measured in `docs/PERFORMANCE.md`: a two-run RK4 step costs 1.2 scalar ones, not 2).
+//! The plant's accelerations
 //! ([`crate::Model`]), the sine/cosine polynomials ([`crate::trig`]) and the RK4 step
 //! ([`crate::integrate::rk4_step`]) are such kernels.
 //!

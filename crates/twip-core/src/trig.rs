@@ -121,8 +121,8 @@ pub fn sin_cos_f64x2(x: F64x2) -> (F64x2, F64x2) {
     if in_range(a) && in_range(b) { polynomials(x) } else { sin_cos_f64x2_by_lane(a, b) }
 }
 
-/// [`sin_cos_f64x2`] when a lane is outside the polynomials' range (a fallen robot): rare, so
-/// kept out of the hot path.
+/// [`sin_cos_f64x2`] when a lane is outside the polynomials' range (a fallen robot, or a tilt of
+/// exactly zero before the first torque): rare, so kept out of the hot path.
 #[cold]
 #[inline(never)]
 fn sin_cos_f64x2_by_lane(a: f64, b: f64) -> (F64x2, F64x2) {
