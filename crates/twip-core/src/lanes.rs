@@ -4,7 +4,8 @@
 //! run; its operations are lane-wise IEEE operations (what SSE2 `addpd`, `mulpd`, `divpd` compute),
 //! so a kernel written once over [`Arith`] gives, per lane, bit for bit the scalar result, and
 //! the optimizer can compute both lanes with one vector instruction per operation (how well it
-//! does is measured in `docs/PERFORMANCE.md`: a two-run RK4 step costs 1.2 scalar ones, not 2).
+//! does is measured in `docs/PERFORMANCE.md`: a two-run RK4 step costs about 1.6 scalar ones
+//! rather than 1).
 //! The plant's accelerations
 //! ([`crate::Model`]), the sine/cosine polynomials ([`crate::trig`]) and the RK4 step
 //! ([`crate::integrate::rk4_step`]) are such kernels.
