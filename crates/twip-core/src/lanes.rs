@@ -44,109 +44,57 @@ impl Arith for f32 {
     }
 }
 
-/// Two `f64` lanes, one per run; every operation acts lane by lane.
-#[derive(Clone, Copy)]
-pub struct F64x2(imp::V);
+/// Two `f64` lanes, one per run; every operation acts lane by lane (written as two scalar
+/// operations, which the optimizer pairs into SSE2/NEON instructions).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct F64x2([f64; 2]);
 
 impl F64x2 {
     /// The two lanes from two values.
     #[inline(always)]
     #[must_use]
-    pub fn new(a: f64, b: f64) -> Self {
-        Self(imp::new(a, b))
+    pub const fn new(a: f64, b: f64) -> Self {
+        Self([a, b])
     }
 
     /// The two lanes as values.
     #[inline(always)]
     #[must_use]
-    pub fn lanes(self) -> [f64; 2] {
-        imp::lanes(self.0)
-    }
-}
-
-impl PartialEq for F64x2 {
-    fn eq(&self, o: &Self) -> bool {
-        self.lanes() == o.lanes()
-    }
-}
-
-impl core::fmt::Debug for F64x2 {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, "F64x2({:?})", self.lanes())
-    }
-}
-
-impl Default for F64x2 {
-    fn default() -> Self {
-        Self::splat(0.0)
+    pub const fn lanes(self) -> [f64; 2] {
+        self.0
     }
 }
 
 macro_rules! lanewise {
-    ($tr:ident, $f:ident) => {
+    ($tr:ident, $f:ident, $op:tt) => {
         impl $tr for F64x2 {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
-                Self(imp::$f(self.0, o.0))
+                let ([a0, a1], [b0, b1]) = (self.0, o.0);
+                Self([a0 $op b0, a1 $op b1])
             }
         }
     };
 }
-lanewise!(Add, add);
-lanewise!(Sub, sub);
-lanewise!(Mul, mul);
-lanewise!(Div, div);
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
 
 impl Neg for F64x2 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Self(imp::neg(self.0))
-    }
-}
-
-mod imp {
-    //! A pair of `f64`, written lane by lane (the optimizer pairs them into SSE2/NEON operations).
-    pub(super) type V = [f64; 2];
-    #[inline(always)]
-    pub(super) fn new(a: f64, b: f64) -> V {
-        [a, b]
-    }
-    #[inline(always)]
-    pub(super) fn splat(v: f64) -> V {
-        [v, v]
-    }
-    #[inline(always)]
-    pub(super) fn lanes(v: V) -> [f64; 2] {
-        v
-    }
-    #[inline(always)]
-    pub(super) fn add(a: V, b: V) -> V {
-        [a[0] + b[0], a[1] + b[1]]
-    }
-    #[inline(always)]
-    pub(super) fn sub(a: V, b: V) -> V {
-        [a[0] - b[0], a[1] - b[1]]
-    }
-    #[inline(always)]
-    pub(super) fn mul(a: V, b: V) -> V {
-        [a[0] * b[0], a[1] * b[1]]
-    }
-    #[inline(always)]
-    pub(super) fn div(a: V, b: V) -> V {
-        [a[0] / b[0], a[1] / b[1]]
-    }
-    #[inline(always)]
-    pub(super) fn neg(a: V) -> V {
-        [-a[0], -a[1]]
+        let [a, b] = self.0;
+        Self([-a, -b])
     }
 }
 
 impl Arith for F64x2 {
     #[inline(always)]
     fn splat(v: f64) -> Self {
-        Self(imp::splat(v))
+        Self([v, v])
     }
 }
 

@@ -15,21 +15,34 @@ fn ulp(v: f64) -> f64 {
     f64::from_bits(a.to_bits() + 1) - a
 }
 
-#[test]
-fn within_one_ulp_of_mpmath() {
-    let text = include_str!("data/sincos_mpmath.csv");
-    let (mut worst_s, mut worst_c, mut n) = (0.0_f64, 0.0_f64, 0);
-    for line in text.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("number")).collect();
-        let (x, s_ref, s_res, c_ref, c_res) = (v[0], v[1], v[2], v[3], v[4]);
-        let (s, c) = sin_cos_f64(x);
-        // (computed - exact) in ulps, the difference to the rounded value taken exactly first.
+/// The reference rows of a CSV: `x`, rounded `sin x`, its residual, rounded `cos x`, its residual.
+fn references(text: &str) -> Vec<[f64; 5]> {
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("number")).collect();
+            [v[0], v[1], v[2], v[3], v[4]]
+        })
+        .collect()
+}
+
+/// The worst errors in ulps, `(sin, cos)`, of `f` over `rows`: `(computed - rounded) - residual`
+/// is `computed - exact` without rounding (the rounded values and `f`'s results are values of the
+/// tested type, whose differences are exact in `f64`); `ulp` is that type's spacing.
+fn worst_errors(rows: &[[f64; 5]], f: impl Fn(f64) -> (f64, f64), ulp: impl Fn(f64) -> f64) -> (f64, f64) {
+    rows.iter().fold((0.0_f64, 0.0_f64), |(ws, wc), &[x, s_ref, s_res, c_ref, c_res]| {
+        let (s, c) = f(x);
         let es = ((s - s_ref) - s_res).abs() / ulp(s_ref);
         let ec = ((c - c_ref) - c_res).abs() / ulp(c_ref);
-        worst_s = worst_s.max(es);
-        worst_c = worst_c.max(ec);
-        n += 1;
-    }
+        (ws.max(es), wc.max(ec))
+    })
+}
+
+#[test]
+fn within_one_ulp_of_mpmath() {
+    let rows = references(include_str!("data/sincos_mpmath.csv"));
+    let (worst_s, worst_c) = worst_errors(&rows, sin_cos_f64, ulp);
+    let n = rows.len();
     println!("{n} points: worst sin error {worst_s:.3} ulp, cos {worst_c:.3} ulp");
     assert_eq!(n, 2000);
     assert!(worst_s <= 1.0 && worst_c <= 1.0, "sin {worst_s} cos {worst_c} ulp");
@@ -66,20 +79,14 @@ fn ulp32(v: f32) -> f64 {
 
 #[test]
 fn f32_within_one_ulp_of_mpmath() {
-    let text = include_str!("data/sincos_f32_mpmath.csv");
-    let (mut worst_s, mut worst_c, mut n) = (0.0_f64, 0.0_f64, 0);
-    for line in text.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("number")).collect();
-        let (x, s_ref, s_res, c_ref, c_res) = (v[0] as f32, v[1] as f32, v[2], v[3] as f32, v[4]);
-        assert_eq!(f64::from(x), v[0], "the references are f32 values");
-        let (s, c) = sin_cos_f32(x);
-        // (computed - exact) in ulps: f32 differences are exact in f64.
-        let es = ((f64::from(s) - f64::from(s_ref)) - s_res).abs() / ulp32(s_ref);
-        let ec = ((f64::from(c) - f64::from(c_ref)) - c_res).abs() / ulp32(c_ref);
-        worst_s = worst_s.max(es);
-        worst_c = worst_c.max(ec);
-        n += 1;
-    }
+    let rows = references(include_str!("data/sincos_f32_mpmath.csv"));
+    assert!(rows.iter().all(|r| f64::from(r[0] as f32) == r[0]), "the references are f32 values");
+    let f = |x: f64| {
+        let (s, c) = sin_cos_f32(x as f32);
+        (f64::from(s), f64::from(c))
+    };
+    let (worst_s, worst_c) = worst_errors(&rows, f, |v| ulp32(v as f32));
+    let n = rows.len();
     println!("{n} f32 points: worst sin error {worst_s:.3} ulp, cos {worst_c:.3} ulp");
     assert_eq!(n, 2000);
     assert!(worst_s <= 1.0 && worst_c <= 1.0, "sin {worst_s} cos {worst_c} ulp");
