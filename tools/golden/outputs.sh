@@ -45,7 +45,7 @@ for k in lqr dlqr pole_placement pid pd_fuzzy feedback_linearization takagi_suge
     "${vary5[@]}" --no-plots --set simulation.duration=12 --out "$out/sweep/$k"
 done
 run sweep scenarios/fig4.toml --runs 40 --seed 3 --vary 'initial.theta=normal(0,0.1)' \
-  --vary 'controller.nominal.body_mass=pct(20)' --vary 'controller.k=uniform(10,40)' \
+  --vary 'controller.nominal.body_mass=pct(20)' --vary 'controller.time_scale=uniform(10,40)' \
   --vary 'seed=list(1,2,3)' --set simulation.duration=10 --no-plots --out "$out/sweep/mixed"
 run sweep scenarios/effect-sensors.toml --runs 30 --seed 2 --vary 'plant.body_mass=pct(30)' \
   --vary 'seed=list(4,5)' --no-plots --out "$out/sweep/sensors"
