@@ -4,18 +4,22 @@
 # and prints one `sha256  path` line per result file (CSV, JSON, TOML, Markdown tables). Two builds
 # produce the same results when their manifests are equal:
 #
-#   tools/golden/outputs.sh OLD_TWIP /tmp/g-old > /tmp/old.txt
+#   tools/golden/outputs.sh OLD_TWIP /tmp/g-old > /tmp/old.txt   (results kept in /tmp/g-old)
 #   tools/golden/outputs.sh NEW_TWIP /tmp/g-new > /tmp/new.txt
 #   diff /tmp/old.txt /tmp/new.txt && echo identical
 #
 # Figures (PNG/SVG/GIF) are listed in a second section: their subtitles and styling may change on
 # purpose, so a difference there is reported but judged by eye.
 set -euo pipefail
-twip=$(realpath "$1")
-out=$2
+dest=$2
 here=$(cd "$(dirname "$0")/../.." && pwd)
-rm -rf "$out"
-mkdir -p "$out"
+# Summaries record the command line, so every build runs as `twip` from PATH into the same folder.
+out=/tmp/twip-golden
+rm -rf "$out" "$dest"
+mkdir -p "$out/.bin"
+cp "$1" "$out/.bin/twip"
+export PATH="$out/.bin:$PATH"
+twip=twip
 cd "$here"
 
 run() { "$twip" "$@" >/dev/null 2>&1 || echo "exit $? for: $*" >>"$out/failures.txt"; }
@@ -64,3 +68,5 @@ find . -type f \( -name '*.csv' -o -name '*.json' -o -name '*.toml' -o -name '*.
   LC_ALL=C sort | xargs sha256sum
 echo "# figures"
 find . -type f \( -name '*.png' -o -name '*.svg' -o -name '*.gif' \) | LC_ALL=C sort | xargs -r sha256sum
+cd /
+mv "$out" "$dest"
