@@ -55,6 +55,40 @@ impl<T: Real> Params<T> {
         ]
     }
 
+    /// The parameters from an array in the order of [`PARAM_NAMES`] (the inverse of
+    /// [`to_array`](Self::to_array)).
+    #[must_use]
+    pub const fn from_array(v: [T; 7]) -> Self {
+        let [wheel_mass, wheel_inertia, body_mass, body_inertia, com_distance, wheel_radius, gravity] = v;
+        Self { wheel_mass, wheel_inertia, body_mass, body_inertia, com_distance, wheel_radius, gravity }
+    }
+
+    /// The field named `name` (one of [`PARAM_NAMES`]).
+    ///
+    /// ```
+    /// use twip_core::Params;
+    /// assert_eq!(Params::<f64>::paper().get("com_distance"), Some(0.15));
+    /// assert_eq!(Params::<f64>::paper().get("mass"), None);
+    /// ```
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<T> {
+        let v = self.to_array();
+        PARAM_NAMES.iter().position(|n| *n == name).and_then(|j| v.get(j).copied())
+    }
+
+    /// Sets the field named `name` (one of [`PARAM_NAMES`]); `false` if there is no such field.
+    pub fn set(&mut self, name: &str, value: T) -> bool {
+        let mut v = self.to_array();
+        match PARAM_NAMES.iter().position(|n| *n == name).and_then(|j| v.get_mut(j)) {
+            Some(slot) => {
+                *slot = value;
+                *self = Self::from_array(v);
+                true
+            }
+            None => false,
+        }
+    }
+
     /// Checks that every field is finite and strictly positive; the error names the first bad field.
     pub fn validate(&self) -> Result<(), ParamError> {
         let v = self.to_array();

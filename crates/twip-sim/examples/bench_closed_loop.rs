@@ -23,7 +23,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 use twip_core::integrate::rk4_step;
 use twip_core::{Model, State};
-use twip_sim::controllers::ControllerConfig;
+use twip_sim::kinds::ControllerConfig;
 use twip_sim::{Scenario, run_scenario};
 
 /// The scenario (TOML), also printed into the JSON.
@@ -62,7 +62,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let ControllerConfig::StateFeedback { config, .. } = &sc.controller else {
+    let ControllerConfig::StateFeedback(twip_sim::kinds::StateFeedbackSettings { config, .. }) =
+        &sc.controller
+    else {
         eprintln!("bench_closed_loop: the scenario did not build an LQR controller");
         return ExitCode::FAILURE;
     };

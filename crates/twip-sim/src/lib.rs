@@ -10,8 +10,8 @@
 //! assert!(!run.summary.fell);
 //! ```
 
-pub mod controllers;
 pub mod effects;
+pub mod kinds;
 pub mod lyapunov;
 pub mod metrics;
 pub mod plant;

@@ -3,7 +3,7 @@
 //! prototype's; the scenario keys and their errors.
 
 use std::path::PathBuf;
-use twip_sim::controllers::ControllerConfig;
+use twip_sim::kinds::ControllerConfig;
 use twip_sim::metrics::Summary;
 use twip_sim::{Scenario, run_scenario};
 
@@ -93,7 +93,9 @@ fn significant(x: f64, n: i32) -> f64 {
 #[test]
 fn lqr_gain_matches_the_prototype_to_4_significant_digits() {
     let sc = fig4("lqr", &["controller.q=[10, 10, 1, 0.1]", "controller.r=10"]);
-    let ControllerConfig::StateFeedback { config, .. } = &sc.controller else {
+    let ControllerConfig::StateFeedback(twip_sim::kinds::StateFeedbackSettings { config, .. }) =
+        &sc.controller
+    else {
         panic!("{:?}", sc.controller)
     };
     let want = [-1.0, -2.351, -0.8066, -0.3861];
@@ -101,7 +103,9 @@ fn lqr_gain_matches_the_prototype_to_4_significant_digits() {
         assert_eq!(significant(*k, 4), w, "K = {:?}", config.k);
     }
     // The defaults are these weights.
-    let ControllerConfig::StateFeedback { config: d, .. } = fig4("lqr", &[]).controller else {
+    let ControllerConfig::StateFeedback(twip_sim::kinds::StateFeedbackSettings { config: d, .. }) =
+        fig4("lqr", &[]).controller
+    else {
         unreachable!()
     };
     assert_eq!(d.k, config.k);
@@ -113,7 +117,7 @@ fn dlqr_is_designed_for_the_sample_period() {
     // shrinks (within 3 % at 1 kHz: the fast pole at -44 rad/s is 4 % of the sample rate); at
     // 100 Hz it is 22 % softer on the tilt.
     let gain = |kind: &str, cp: &str| match fig4(kind, &[cp]).controller {
-        ControllerConfig::StateFeedback { config, .. } => config.k,
+        ControllerConfig::StateFeedback(twip_sim::kinds::StateFeedbackSettings { config, .. }) => config.k,
         other => panic!("{other:?}"),
     };
     let (c, d1, d100) = (
@@ -131,7 +135,7 @@ fn dlqr_is_designed_for_the_sample_period() {
 #[test]
 fn the_belief_not_the_plant_is_designed_on() {
     let k = |set: &[&str]| match fig4("lqr", set).controller {
-        ControllerConfig::StateFeedback { config, .. } => config.k,
+        ControllerConfig::StateFeedback(twip_sim::kinds::StateFeedbackSettings { config, .. }) => config.k,
         other => panic!("{other:?}"),
     };
     assert_eq!(k(&["plant.body_mass=0.78"]), k(&[]));

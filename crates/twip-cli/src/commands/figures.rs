@@ -6,65 +6,17 @@ use crate::plot::{self, Meta, robot};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use twip_core::fuzzy::{Defuzzifier, Mamdani};
-use twip_sim::controllers::ControllerConfig;
 use twip_sim::{Run, Scenario};
 
-/// A number in its shortest exact form (`20`, `0.3`, `1.34e-2` stays `0.0134`).
-fn n(v: f64) -> String {
-    format!("{v}")
-}
-
-/// One line of the controller's gains and the plant's parameters.
+/// One line of the controller's settings (from the kind's registry entry) and the plant's
+/// parameters.
 #[must_use]
 pub fn subtitle(sc: &Scenario) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let fuzzy = |f: &twip_core::fuzzy::FuzzyBalanceConfig<f64>| {
-        format!("fuzzy E = {} rad, DE = {} rad/s, U = {} N·m", n(f.e_scale), n(f.de_scale), n(f.u_scale))
-    };
-    match &sc.controller {
-        ControllerConfig::Cascade { config: c, kind, .. } => {
-            let rho = match &c.adapt {
-                Some(a) => format!("ρ̂(0) = {} (γ = {})", n(a.rho0), n(a.gamma)),
-                None => format!("ρ = {}", n(c.rho)),
-            };
-            parts.push(format!(
-                "{kind}: Λ11 = {}, K11 = {}, N = {}, {rho}, ε = {}, θmax = {} rad",
-                n(c.lambda),
-                n(c.k),
-                n(c.time_scale),
-                n(c.eps),
-                n(c.theta_max)
-            ));
-            parts.push(fuzzy(&c.fuzzy));
-        }
-        ControllerConfig::Robust { config: c, fuzzy: f, .. } => {
-            let g = &c.gains;
-            parts.push(format!(
-                "robust ({:?}): Λ = diag({}, {}), K = diag({}, {}), ρ = {}, ε = {}",
-                c.mode,
-                n(g.lambda[0]),
-                n(g.lambda[1]),
-                n(g.k[0]),
-                n(g.k[1]),
-                n(g.rho),
-                n(g.eps)
-            ));
-            parts.push(fuzzy(f));
-        }
-        ControllerConfig::Fuzzy(f) => {
-            parts.push(format!("fuzzy balance: {}", fuzzy(f).trim_start_matches("fuzzy ")))
-        }
-        #[allow(unreachable_patterns)]
-        other => parts.push(format!("controller: {}", other.kind())),
-    }
+    let mut parts = vec![sc.controller.subtitle()];
     let p = &sc.params;
     parts.push(format!(
         "plant Mp = {} kg, Jp = {} kg·m², Mw = {} kg, l = {} m, r = {} m",
-        n(p.body_mass),
-        n(p.body_inertia),
-        n(p.wheel_mass),
-        n(p.com_distance),
-        n(p.wheel_radius)
+        p.body_mass, p.body_inertia, p.wheel_mass, p.com_distance, p.wheel_radius
     ));
     if !sc.overrides.is_empty() {
         parts.push(format!("--set {}", sc.overrides.join(" --set ")));

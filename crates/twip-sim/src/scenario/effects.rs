@@ -92,16 +92,7 @@ pub(super) fn effects(
         // Unspecified fields keep their values from before the event.
         let prev = out.events.last().map_or(*plant, |ev: &Event| ev.params);
         let mut spec = e.plant.clone();
-        let fill = |v: &mut Option<f64>, d: f64| {
-            v.get_or_insert(d);
-        };
-        fill(&mut spec.wheel_mass, prev.wheel_mass);
-        fill(&mut spec.wheel_inertia, prev.wheel_inertia);
-        fill(&mut spec.body_mass, prev.body_mass);
-        fill(&mut spec.body_inertia, prev.body_inertia);
-        fill(&mut spec.com_distance, prev.com_distance);
-        fill(&mut spec.wheel_radius, prev.wheel_radius);
-        fill(&mut spec.gravity, prev.gravity);
+        spec.fill(prev.to_array());
         let p = params(ctx, &format!("event[{i}].plant"), &spec)?;
         if out.events.last().is_some_and(|ev| ev.time > time) {
             return Err(ctx.err(&format!("event[{i}].time"), "events must be listed in time order"));

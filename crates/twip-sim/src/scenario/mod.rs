@@ -6,22 +6,31 @@
 //! 2. `--set section.key=value` overrides are applied to the parsed table and deserialized again;
 //! 3. every value is range-checked and defaults (the paper's robot and task) fill the gaps.
 
-mod baselines;
+pub mod edit;
 mod effects;
 mod error;
+mod for_kind;
 mod locate;
 pub mod overrides;
 pub mod spec;
-mod validate;
+pub(crate) mod validate;
 
-pub use baselines::closed_loop_kinds;
+pub use edit::Edit;
 pub use error::ScenarioError;
 
-use crate::controllers::ControllerConfig;
+use crate::kinds::{ControllerConfig, Registry};
 use crate::plant::{Actuation, Plant};
 use crate::simulate::SimConfig;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use twip_core::{Model, Params, Reference, State};
+
+/// Every closed-loop controller kind (all but `"open_loop"`), in registry order: what
+/// `twip compare --controllers all` runs.
+#[must_use]
+pub fn closed_loop_kinds() -> Vec<&'static str> {
+    Registry::builtin().closed_loop_kinds()
+}
 
 /// The built-in default scenario: the paper's Fig. 4 (`scenarios/fig4.toml`, compiled in).
 pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/fig4.toml");
@@ -67,6 +76,18 @@ pub struct Scenario {
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
     /// `i` to stream `i`, so results do not depend on threads or sharding). 0 for a single run.
     pub noise_stream: u64,
+    /// What [`Scenario::edited`] starts from.
+    source: Source,
+}
+
+/// The parsed file before any edit, the edits applied, where its paths resolve and the kinds it
+/// may name.
+#[derive(Clone, Debug)]
+pub(crate) struct Source {
+    doc: Arc<toml::Table>,
+    edits: Vec<Edit>,
+    dir: Option<PathBuf>,
+    registry: Registry,
 }
 
 impl Scenario {
@@ -89,23 +110,94 @@ impl Scenario {
         Self::load(DEFAULT_SCENARIO, "<built-in default scenario>", None, overrides)
     }
 
+    /// [`Scenario::from_toml_str`] with the controller kinds of `registry` (the built-in ones
+    /// and any added: `docs/CONTROLLERS.md`, "Adding a controller").
+    pub fn from_toml_str_in(
+        registry: &Registry,
+        text: &str,
+        origin: &str,
+        overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
+        let dir = Path::new(origin).parent().filter(|d| !d.as_os_str().is_empty());
+        Self::load_in(registry, text, origin, dir, overrides)
+    }
+
     fn load(
         text: &str,
         origin: &str,
         dir: Option<&Path>,
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
-        let spec = overrides::parse_with_overrides(text, origin, overrides)?;
-        let ctx = validate::Context { origin, text, overrides, dir: dir.map(PathBuf::from) };
-        validate::validate(&ctx, spec)
+        Self::load_in(Registry::builtin(), text, origin, dir, overrides)
+    }
+
+    fn load_in(
+        registry: &Registry,
+        text: &str,
+        origin: &str,
+        dir: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
+        let edits = overrides::edits_of(origin, overrides)?;
+        let (doc, spec) = overrides::parse_with_edits(text, origin, &edits)?;
+        let source =
+            Source { doc: Arc::new(doc), edits, dir: dir.map(PathBuf::from), registry: registry.clone() };
+        Self::validated(text, origin, spec, source)
+    }
+
+    /// Validates `spec` (the document of `source` with its edits applied).
+    fn validated(
+        text: &str,
+        origin: &str,
+        spec: spec::ScenarioSpec,
+        source: Source,
+    ) -> Result<Self, ScenarioError> {
+        let overrides: Vec<String> = source.edits.iter().map(|e| e.arg.clone()).collect();
+        let ctx = validate::Context {
+            origin,
+            text,
+            overrides: &overrides,
+            dir: source.dir.clone(),
+            registry: &source.registry,
+        };
+        validate::validate(&ctx, spec, source.clone())
+    }
+
+    /// This scenario with `edits` applied after its own `--set` overrides, validated again: the
+    /// typed way a sweep, a comparison or a grid changes a scenario (the file is not parsed
+    /// again). The result's `overrides` list the edits after the scenario's own; its noise stream
+    /// is this scenario's.
+    ///
+    /// ```
+    /// use twip_sim::scenario::{Edit, Scenario};
+    /// let sc = Scenario::default_with(&[]).unwrap();
+    /// let heavy = sc.edited(&[Edit::number("plant.body_mass", 0.7).unwrap()]).unwrap();
+    /// assert_eq!(heavy.params.body_mass, 0.7);
+    /// assert_eq!(heavy.overrides, ["plant.body_mass=0.7"]);
+    /// assert!(sc.edited(&[Edit::number("plant.body_mass", -1.0).unwrap()]).is_err());
+    /// ```
+    pub fn edited(&self, edits: &[Edit]) -> Result<Self, ScenarioError> {
+        let mut source = self.source.clone();
+        source.edits.extend_from_slice(edits);
+        let (_, spec) = edit::spec_with_edits(&source.doc, &self.origin, &source.edits)?;
+        let mut sc = Self::validated(&self.text, &self.origin, spec, source)?;
+        sc.noise_stream = self.noise_stream;
+        Ok(sc)
+    }
+
+    /// The value at the dotted `key` in the scenario file as read (before any edit).
+    #[must_use]
+    pub fn file_value(&self, key: &str) -> Option<&toml::Value> {
+        let path: Vec<String> = key.split('.').map(str::to_string).collect();
+        edit::get_path(&self.source.doc, &path)
     }
 
     /// For the fully actuated twin under the robust law: the Lyapunov monitor (true inertia).
     #[must_use]
     pub fn lyapunov_monitor(&self) -> Option<crate::lyapunov::LyapunovMonitor> {
         match (&self.controller, self.actuation) {
-            (ControllerConfig::Robust { config, .. }, Actuation::FullyActuated) => {
-                Some(crate::lyapunov::LyapunovMonitor::new(self.plant().model, config.gains))
+            (ControllerConfig::Robust(s), Actuation::FullyActuated) => {
+                Some(crate::lyapunov::LyapunovMonitor::new(self.plant().model, s.config.gains))
             }
             _ => None,
         }

@@ -3,20 +3,13 @@
 use super::Scenario;
 use super::error::ScenarioError;
 use super::locate::line_of;
-use super::spec::{
-    AdaptSpec, CascadeSpec, FuzzyOnlySpec, FuzzySpec, GainSpec, OpenLoopSpec, ParamsSpec, RobustSpec,
-    ScenarioSpec, TorqueSpec,
-};
-use crate::controllers::ControllerConfig;
+use super::spec::{ParamsSpec, ScenarioSpec};
+use crate::kinds::Registry;
+use crate::kinds::common::quoted;
 use crate::plant::Actuation;
-use crate::signal::{TorqueSignal, parse_torque_csv};
 use crate::simulate::SimConfig;
-use serde::Deserialize;
 use std::path::PathBuf;
-use twip_core::control::cascade::CascadeConfig;
-use twip_core::control::literal::{Mode, RobustConfig};
-use twip_core::control::spong::{AdaptiveBound, RobustGains};
-use twip_core::fuzzy::{Defuzzifier, FuzzyBalanceConfig};
+use twip_core::params::PARAM_NAMES;
 use twip_core::{Integrator, Params, Reference, ReferenceKind, State};
 
 /// Largest number of integrator steps a scenario may ask for (guards against accidental hangs).
@@ -24,29 +17,18 @@ pub const MAX_STEPS: f64 = 1e8;
 /// Largest number of control samples (rows of `trajectory.csv`) a scenario may ask for.
 pub const MAX_SAMPLES: f64 = 1e7;
 
-/// The controller kinds a scenario may name.
-pub const CONTROLLER_KINDS: &[&str] = &[
-    "adaptive_robust_fuzzy",
-    "slotine_li",
-    "robust",
-    "fuzzy",
-    "lqr",
-    "dlqr",
-    "pole_placement",
-    "pid",
-    "pd_fuzzy",
-    "feedback_linearization",
-    "takagi_sugeno",
-    "open_loop",
-];
-/// The controller used when `[controller]` is absent or has no `kind`: the paper's cascade.
-pub const DEFAULT_CONTROLLER: &str = "adaptive_robust_fuzzy";
-
+/// What validation knows besides the spec: where the scenario came from, for errors and paths.
 pub(crate) struct Context<'a> {
+    /// The file (or `<built-in ...>`), for errors.
     pub origin: &'a str,
+    /// The text as read, to find a key's line.
     pub text: &'a str,
+    /// The `--set` overrides applied, to blame a value on its argument.
     pub overrides: &'a [String],
+    /// Where relative paths in the scenario resolve.
     pub dir: Option<PathBuf>,
+    /// The controller kinds the scenario may name.
+    pub registry: &'a Registry,
 }
 
 impl Context<'_> {
@@ -103,26 +85,22 @@ impl Context<'_> {
     }
 }
 
-fn quoted(items: &[&str]) -> String {
-    items.iter().map(|s| format!("\"{s}\"")).collect::<Vec<_>>().join(", ")
-}
-
 /// Validates physical parameters under `section` (`plant` or `controller.nominal`).
 pub(crate) fn params(ctx: &Context<'_>, section: &str, p: &ParamsSpec) -> Result<Params<f64>, ScenarioError> {
-    let d = Params::<f64>::paper();
-    let k = |f: &str| format!("{section}.{f}");
-    Ok(Params {
-        wheel_mass: ctx.positive(&k("wheel_mass"), p.wheel_mass, d.wheel_mass)?,
-        wheel_inertia: ctx.positive(&k("wheel_inertia"), p.wheel_inertia, d.wheel_inertia)?,
-        body_mass: ctx.positive(&k("body_mass"), p.body_mass, d.body_mass)?,
-        body_inertia: ctx.positive(&k("body_inertia"), p.body_inertia, d.body_inertia)?,
-        com_distance: ctx.positive(&k("com_distance"), p.com_distance, d.com_distance)?,
-        wheel_radius: ctx.positive(&k("wheel_radius"), p.wheel_radius, d.wheel_radius)?,
-        gravity: ctx.positive(&k("gravity"), p.gravity, d.gravity)?,
-    })
+    let defaults = Params::<f64>::paper().to_array();
+    let given = p.values();
+    let mut v = [0.0; 7];
+    for (j, name) in PARAM_NAMES.iter().enumerate() {
+        v[j] = ctx.positive(&format!("{section}.{name}"), given[j], defaults[j])?;
+    }
+    Ok(Params::from_array(v))
 }
 
-pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario, ScenarioError> {
+pub(super) fn validate(
+    ctx: &Context<'_>,
+    spec: ScenarioSpec,
+    source: super::Source,
+) -> Result<Scenario, ScenarioError> {
     let params = params(ctx, "plant", &spec.plant)?;
     let actuation = match ctx.choice(
         "plant.actuation",
@@ -220,7 +198,13 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
     {
         return Err(ctx.err("plant.actuation", "the fully actuated twin takes no [actuator] or [sensors]"));
     }
-    let controller = controller(ctx, spec.controller.unwrap_or_default(), actuation, sim.control_period)?;
+    let controller = crate::kinds::validate(
+        ctx,
+        ctx.registry,
+        spec.controller.unwrap_or_default(),
+        actuation,
+        sim.control_period,
+    )?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
         None => 0,
@@ -241,252 +225,6 @@ pub(super) fn validate(ctx: &Context<'_>, spec: ScenarioSpec) -> Result<Scenario
         effects,
         seed,
         noise_stream: 0,
-    })
-}
-
-/// Deserializes the rest of a controller table into the spec of its kind.
-pub(super) fn kind_spec<T: for<'de> Deserialize<'de>>(
-    ctx: &Context<'_>,
-    kind: &str,
-    table: toml::Table,
-) -> Result<T, ScenarioError> {
-    T::deserialize(toml::Value::Table(table)).map_err(|e| {
-        let msg = e.message().trim().to_string();
-        // Point at the offending key when serde names it (`unknown field `foo``).
-        let key = msg
-            .split('`')
-            .nth(1)
-            .filter(|_| msg.starts_with("unknown field"))
-            .map_or("controller".to_string(), |f| format!("controller.{f}"));
-        ctx.err(&key, format!("{msg} (controller kind \"{kind}\")"))
-    })
-}
-
-fn controller(
-    ctx: &Context<'_>,
-    mut table: toml::Table,
-    actuation: Actuation,
-    control_period: f64,
-) -> Result<ControllerConfig, ScenarioError> {
-    let kind = match table.remove("kind") {
-        None => DEFAULT_CONTROLLER.to_string(),
-        Some(toml::Value::String(s)) => s,
-        Some(other) => {
-            return Err(ctx.err(
-                "controller.kind",
-                format!("must be a string (got {other}); allowed: {}", quoted(CONTROLLER_KINDS)),
-            ));
-        }
-    };
-    let kind = ctx.choice("controller.kind", Some(&kind), DEFAULT_CONTROLLER, CONTROLLER_KINDS)?;
-    if actuation == Actuation::FullyActuated && kind != "robust" && kind != "open_loop" {
-        return Err(ctx.err("plant.actuation", format!("\"fully_actuated\" works with controller kinds \"robust\" and \"open_loop\" only (got \"{kind}\")")));
-    }
-    match kind {
-        "open_loop" => {
-            let spec: OpenLoopSpec = kind_spec(ctx, kind, table)?;
-            Ok(ControllerConfig::OpenLoop(torque(ctx, spec.torque)?))
-        }
-        "adaptive_robust_fuzzy" | "slotine_li" => {
-            let spec: CascadeSpec = kind_spec(ctx, kind, table)?;
-            cascade(ctx, kind, spec)
-        }
-        "robust" => {
-            let spec: RobustSpec = kind_spec(ctx, kind, table)?;
-            robust(ctx, spec, actuation)
-        }
-        "fuzzy" => {
-            let spec: FuzzyOnlySpec = kind_spec(ctx, kind, table)?;
-            nominal(ctx, spec.nominal.as_ref())?;
-            Ok(ControllerConfig::Fuzzy(fuzzy(ctx, spec.fuzzy.as_ref(), FuzzyBalanceConfig::default())?))
-        }
-        k if super::baselines::BASELINE_KINDS.contains(&k) => {
-            super::baselines::controller(ctx, k, table, control_period)
-        }
-        other => Err(ctx.err("controller.kind", format!("`{other}` is not implemented"))),
-    }
-}
-
-/// `[controller.nominal]`: the controller's belief, defaulting to the paper's robot (never to `[plant]`).
-pub(super) fn nominal(ctx: &Context<'_>, spec: Option<&ParamsSpec>) -> Result<Params<f64>, ScenarioError> {
-    let spec = spec.cloned().unwrap_or_default();
-    if spec.actuation.is_some() {
-        return Err(ctx.err("controller.nominal.actuation", "is a key of [plant] only"));
-    }
-    params(ctx, "controller.nominal", &spec)
-}
-
-fn gain(
-    ctx: &Context<'_>,
-    key: &str,
-    spec: Option<GainSpec>,
-    default: f64,
-) -> Result<[f64; 2], ScenarioError> {
-    let [a, b] = spec.map_or([default, default], GainSpec::diagonal);
-    Ok([ctx.positive(key, Some(a), default)?, ctx.positive(key, Some(b), default)?])
-}
-
-pub(super) fn fuzzy(
-    ctx: &Context<'_>,
-    spec: Option<&FuzzySpec>,
-    base: FuzzyBalanceConfig<f64>,
-) -> Result<FuzzyBalanceConfig<f64>, ScenarioError> {
-    let f = spec.cloned().unwrap_or_default();
-    let defuzzifier = match ctx.choice(
-        "controller.fuzzy.defuzz",
-        f.defuzz.as_deref(),
-        "centroid",
-        &["centroid", "bisector", "mom"],
-    )? {
-        "bisector" => Defuzzifier::Bisector,
-        "mom" => Defuzzifier::MeanOfMaximum,
-        _ => Defuzzifier::Centroid,
-    };
-    Ok(FuzzyBalanceConfig {
-        e_scale: ctx.positive("controller.fuzzy.e_scale", f.e_scale, base.e_scale)?,
-        de_scale: ctx.positive("controller.fuzzy.de_scale", f.de_scale, base.de_scale)?,
-        u_scale: ctx.positive("controller.fuzzy.u_scale", f.u_scale, base.u_scale)?,
-        defuzzifier,
-    })
-}
-
-fn adapt(
-    ctx: &Context<'_>,
-    spec: Option<&AdaptSpec>,
-    base: AdaptiveBound<f64>,
-    on_by_default: bool,
-) -> Result<Option<AdaptiveBound<f64>>, ScenarioError> {
-    let on = spec.map_or(on_by_default, |a| a.enabled.unwrap_or(true));
-    if !on {
-        return Ok(None);
-    }
-    let a = spec.cloned().unwrap_or_default();
-    let rho0 = ctx.nonnegative("controller.adapt.rho0", a.rho0, base.rho0)?;
-    let rho_max = ctx.nonnegative("controller.adapt.rho_max", a.rho_max, base.rho_max.max(rho0))?;
-    if rho_max < rho0 {
-        return Err(
-            ctx.err("controller.adapt.rho_max", format!("must be at least rho0 = {rho0} (got {rho_max})"))
-        );
-    }
-    Ok(Some(AdaptiveBound {
-        gamma: ctx.nonnegative("controller.adapt.gamma", a.gamma, base.gamma)?,
-        leak: ctx.nonnegative("controller.adapt.leak", a.leak, base.leak)?,
-        rho0,
-        rho_max,
-    }))
-}
-
-fn cascade(ctx: &Context<'_>, kind: &str, spec: CascadeSpec) -> Result<ControllerConfig, ScenarioError> {
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
-    let [lambda, _] = gain(ctx, "controller.lambda", spec.lambda, 20.0)?;
-    let [k, _] = gain(ctx, "controller.k", spec.k, 20.0)?;
-    let base = match ctx.choice("controller.scaling", spec.scaling.as_deref(), "paper", &["paper", "auto"])? {
-        "auto" => CascadeConfig::auto(&nominal, lambda, k),
-        _ => CascadeConfig::paper(lambda, k),
-    };
-    let theta_max = ctx.positive("controller.theta_max", spec.theta_max, base.theta_max)?;
-    if theta_max >= core::f64::consts::FRAC_PI_2 {
-        return Err(ctx.err("controller.theta_max", format!("must be in (0, pi/2) rad (got {theta_max})")));
-    }
-    let slotine = kind == "slotine_li";
-    if !slotine && spec.gamma.is_some() {
-        return Err(ctx.err(
-            "controller.gamma",
-            "is a key of kind \"slotine_li\" (the robust cascade adapts its bound with [controller.adapt])",
-        ));
-    }
-    if slotine && spec.adapt.is_some() {
-        return Err(
-            ctx.err("controller.adapt", "kind \"slotine_li\" adapts pi1 (key `gamma`), not the bound")
-        );
-    }
-    let default_bound = base.adapt.unwrap_or(AdaptiveBound::paper());
-    let config = CascadeConfig {
-        lambda,
-        k,
-        time_scale: ctx.positive("controller.time_scale", spec.time_scale, base.time_scale)?,
-        gain_factor: base.gain_factor,
-        rho: ctx.nonnegative("controller.rho", spec.rho, base.rho)?,
-        eps: ctx.positive("controller.eps", spec.eps, base.eps)?,
-        theta_max,
-        fuzzy: fuzzy(ctx, spec.fuzzy.as_ref(), base.fuzzy)?,
-        adapt: if slotine { None } else { adapt(ctx, spec.adapt.as_ref(), default_bound, true)? },
-        parameter_adaptation: if slotine {
-            Some(ctx.nonnegative("controller.gamma", spec.gamma, 1.0)?)
-        } else {
-            None
-        },
-    };
-    config.validate().map_err(|e| ctx.err(&format!("controller.{}", e.field()), e.to_string()))?;
-    Ok(ControllerConfig::Cascade {
-        config,
-        nominal,
-        kind: if slotine { "slotine_li" } else { "adaptive_robust_fuzzy" },
-    })
-}
-
-fn robust(
-    ctx: &Context<'_>,
-    spec: RobustSpec,
-    actuation: Actuation,
-) -> Result<ControllerConfig, ScenarioError> {
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
-    let gains = RobustGains {
-        lambda: gain(ctx, "controller.lambda", spec.lambda, 20.0)?,
-        k: gain(ctx, "controller.k", spec.k, 20.0)?,
-        rho: ctx.nonnegative("controller.rho", spec.rho, 0.3)?,
-        eps: ctx.positive("controller.eps", spec.eps, 0.5)?,
-    };
-    let combine = ctx.choice(
-        "controller.combine",
-        spec.combine.as_deref(),
-        "projection",
-        &["projection", "plus_fuzzy"],
-    )?;
-    let mode = match (actuation, combine) {
-        (Actuation::FullyActuated, "plus_fuzzy") => {
-            return Err(ctx.err("controller.combine", "\"plus_fuzzy\" needs the real (underactuated) plant"));
-        }
-        (Actuation::FullyActuated, _) => Mode::FullyActuated,
-        (_, "plus_fuzzy") => Mode::PlusFuzzy,
-        _ => Mode::Projection,
-    };
-    if let Some(g) = spec.slotine_li {
-        for v in g {
-            ctx.nonnegative("controller.slotine_li", Some(v), 0.0)?;
-        }
-    }
-    let base = AdaptiveBound { rho0: gains.rho, rho_max: gains.rho.max(1.0), ..AdaptiveBound::paper() };
-    let config = RobustConfig {
-        gains,
-        adapt: adapt(ctx, spec.adapt.as_ref(), base, false)?,
-        slotine_li: spec.slotine_li,
-        mode,
-    };
-    let fuzzy = fuzzy(ctx, spec.fuzzy.as_ref(), FuzzyBalanceConfig::default())?;
-    Ok(ControllerConfig::Robust { config, nominal, fuzzy })
-}
-
-fn torque(ctx: &Context<'_>, spec: Option<TorqueSpec>) -> Result<TorqueSignal, ScenarioError> {
-    let key = |f: &str| format!("controller.torque.{f}");
-    Ok(match spec {
-        None => TorqueSignal::Constant { value: 0.0 },
-        Some(TorqueSpec::Constant { value }) => {
-            TorqueSignal::Constant { value: ctx.finite(&key("value"), Some(value), 0.0)? }
-        }
-        Some(TorqueSpec::Sine { amplitude, omega, phase }) => TorqueSignal::Sine {
-            amplitude: ctx.finite(&key("amplitude"), Some(amplitude), 0.0)?,
-            omega: ctx.finite(&key("omega"), Some(omega), 0.0)?,
-            phase: ctx.finite(&key("phase"), Some(phase), 0.0)?,
-        },
-        Some(TorqueSpec::File { path }) => {
-            let p = match &ctx.dir {
-                Some(d) => d.join(&path),
-                None => PathBuf::from(&path),
-            };
-            let text = std::fs::read_to_string(&p)
-                .map_err(|e| ctx.err(&key("path"), format!("cannot read `{}`: {e}", p.display())))?;
-            parse_torque_csv(&text).map_err(|e| ctx.err(&key("path"), format!("`{}`: {e}", p.display())))?
-        }
+        source,
     })
 }

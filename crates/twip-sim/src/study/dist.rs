@@ -11,15 +11,12 @@
 //! value in the file, or the default the scenario validated to (see [`scenario_value`]).
 
 use super::ArgError;
-use crate::controllers::ControllerConfig;
 use crate::scenario::Scenario;
 use crate::scenario::overrides::parse_override;
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use std::fmt;
 use std::str::FromStr;
-use twip_core::Params;
-use twip_core::params::PARAM_NAMES;
 
 /// A distribution of `--vary KEY=DIST`.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,9 +135,13 @@ impl FromStr for VarySpec {
 /// A distribution ready to draw from (`pct` resolved against the scenario's value).
 #[derive(Debug, Clone)]
 pub(crate) enum Sampler {
-    Uniform { low: f64, high: f64 },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
     Normal(Normal<f64>),
-    List(Vec<String>),
+    /// The elements as written and as TOML values (parsed once, as `--set` parses a value).
+    List(Vec<(String, toml::Value)>),
 }
 
 impl Sampler {
@@ -168,19 +169,37 @@ impl Sampler {
                 let (a, b) = (v * (1.0 - p / 100.0), v * (1.0 + p / 100.0));
                 Self::Uniform { low: a.min(b), high: a.max(b) }
             }
-            Dist::List(items) => Self::List(items.clone()),
+            Dist::List(items) => Self::List(
+                items
+                    .iter()
+                    .map(|item| {
+                        let value = crate::scenario::Edit::parse(&format!("v={item}"))
+                            .map(|e| e.value)
+                            .unwrap_or_else(|_| toml::Value::String(item.clone()));
+                        (item.clone(), value)
+                    })
+                    .collect(),
+            ),
         })
     }
 
     /// The value for run `i`, formatted for `--set` (exact for numbers).
+    #[cfg(test)]
     pub(crate) fn draw<R: Rng + ?Sized>(&self, rng: &mut R, i: u64) -> String {
+        self.draw_typed(rng, i).0
+    }
+
+    /// The value for run `i` as text (exact for numbers, as `--set` takes it) and as the TOML
+    /// value that text stands for.
+    pub(crate) fn draw_typed<R: Rng + ?Sized>(&self, rng: &mut R, i: u64) -> (String, toml::Value) {
+        let number = |v: f64| (super::exact(v), toml::Value::Float(v));
         match self {
             Self::Uniform { low, high } => {
                 // 53 random bits: u is uniform on the grid k·2^-53 in [0, 1).
                 let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-                super::exact(low + (high - low) * u)
+                number(low + (high - low) * u)
             }
-            Self::Normal(n) => super::exact(n.sample(rng)),
+            Self::Normal(n) => number(n.sample(rng)),
             Self::List(items) => items[(i % items.len() as u64) as usize].clone(),
         }
     }
@@ -190,7 +209,7 @@ impl Sampler {
     /// element of a list.
     pub(crate) fn probes(&self, own: Option<f64>) -> Vec<String> {
         match (self, own) {
-            (Self::List(items), _) => items.clone(),
+            (Self::List(items), _) => items.iter().map(|(text, _)| text.clone()).collect(),
             (_, Some(v)) => vec![super::exact(v)],
             (Self::Uniform { low, high }, None) => vec![super::exact(0.5 * (low + high))],
             (Self::Normal(n), None) => vec![super::exact(n.mean())],
@@ -199,13 +218,11 @@ impl Sampler {
 }
 
 /// The scenario's own numeric value of `key`: the last base override of that key, else the value
-/// in the scenario's file text, else the default the scenario validated to. Keys with a
-/// validated default: `plant.*` (the true parameters), `controller.nominal.*` (the controller's
-/// belief), `initial.*`, `simulation.{duration,dt,control_period,fall_angle}`,
-/// `reference.{target,duration}`, `seed`, and for the cascade kinds `controller.{lambda,k,
-/// time_scale,rho,eps,theta_max,gamma}`, `controller.fuzzy.{e,de,u}_scale`,
-/// `controller.adapt.{gamma,leak,rho0,rho_max}`; for `robust` `controller.{rho,eps}` and its
-/// adaptive bound; for `fuzzy` `controller.fuzzy.*_scale`.
+/// in the scenario's file, else the default the scenario validated to. Keys with a validated
+/// default: `plant.*` (the true parameters), `initial.*`, `simulation.{duration,dt,
+/// control_period,fall_angle}`, `reference.{target,duration}`, `seed`, and below `controller.`
+/// whatever the kind reports ([`ControllerConfig::value`]: its documented numeric keys, e.g.
+/// `nominal.*`, the cascade's `lambda`, `k`, `time_scale`, ..., `fuzzy.*_scale`, `adapt.*`).
 ///
 /// `Ok(None)`: no value known. `Err`: the key holds something that is not a number.
 pub fn scenario_value(sc: &Scenario, key: &str) -> Result<Option<f64>, String> {
@@ -213,15 +230,7 @@ pub fn scenario_value(sc: &Scenario, key: &str) -> Result<Option<f64>, String> {
         let (path, value) = parse_override(o).ok()?;
         (path.join(".") == key).then_some(value)
     });
-    let from_file = || -> Option<toml::Value> {
-        let table: toml::Table = sc.text.parse().ok()?;
-        let mut v = toml::Value::Table(table);
-        for part in key.split('.') {
-            v = v.as_table()?.get(part)?.clone();
-        }
-        Some(v)
-    };
-    if let Some(v) = from_set.or_else(from_file) {
+    if let Some(v) = from_set.or_else(|| sc.file_value(key).cloned()) {
         return match v {
             toml::Value::Float(f) => Ok(Some(f)),
             toml::Value::Integer(i) => Ok(Some(i as f64)),
@@ -231,130 +240,38 @@ pub fn scenario_value(sc: &Scenario, key: &str) -> Result<Option<f64>, String> {
     Ok(validated_value(sc, key))
 }
 
-fn param(p: &Params<f64>, name: &str) -> Option<f64> {
-    let values = [
-        p.wheel_mass,
-        p.wheel_inertia,
-        p.body_mass,
-        p.body_inertia,
-        p.com_distance,
-        p.wheel_radius,
-        p.gravity,
-    ];
-    PARAM_NAMES.iter().position(|n| *n == name).map(|j| values[j])
-}
-
 fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
     let (section, rest) = key.split_once('.').unwrap_or((key, ""));
     match section {
-        "seed" if rest.is_empty() => return Some(sc.seed as f64),
-        "plant" => return param(&sc.params, rest),
+        "seed" if rest.is_empty() => Some(sc.seed as f64),
+        "plant" => sc.params.get(rest),
         "initial" => {
             let s = &sc.initial;
-            return match rest {
+            match rest {
                 "x" => Some(s.x),
                 "theta" => Some(s.theta),
                 "x_dot" => Some(s.x_dot),
                 "theta_dot" => Some(s.theta_dot),
                 _ => None,
-            };
+            }
         }
         "simulation" => {
             let s = &sc.sim;
-            return match rest {
+            match rest {
                 "duration" => Some(s.duration),
                 "dt" => Some(s.dt),
                 "control_period" => Some(s.control_period),
                 "fall_angle" => Some(s.fall_angle),
                 _ => None,
-            };
-        }
-        "reference" => {
-            return match rest {
-                "target" => Some(sc.reference.target),
-                "duration" => Some(sc.reference.duration),
-                _ => None,
-            };
-        }
-        "controller" => {}
-        _ => return None,
-    }
-    if let Some(name) = rest.strip_prefix("nominal.") {
-        return match &sc.controller {
-            ControllerConfig::Cascade { nominal, .. } | ControllerConfig::Robust { nominal, .. } => {
-                param(nominal, name)
             }
-            // The fuzzy kind accepts a belief but does not use it; it validates to the paper's robot.
-            ControllerConfig::Fuzzy(_) | ControllerConfig::Pid(_) | ControllerConfig::PdFuzzy(_) => {
-                param(&Params::paper(), name)
-            }
-            ControllerConfig::StateFeedback { nominal, .. }
-            | ControllerConfig::FeedbackLinearization { nominal, .. }
-            | ControllerConfig::TakagiSugeno { nominal, .. } => param(nominal, name),
-            ControllerConfig::OpenLoop(_) => None,
-        };
-    }
-    let fuzzy_scale = |f: &twip_core::fuzzy::FuzzyBalanceConfig<f64>, name: &str| match name {
-        "e_scale" => Some(f.e_scale),
-        "de_scale" => Some(f.de_scale),
-        "u_scale" => Some(f.u_scale),
+        }
+        "reference" => match rest {
+            "target" => Some(sc.reference.target),
+            "duration" => Some(sc.reference.duration),
+            _ => None,
+        },
+        "controller" => sc.controller.value(rest),
         _ => None,
-    };
-    let bound = |a: Option<&twip_core::control::spong::AdaptiveBound<f64>>, name: &str| {
-        let a = a?;
-        match name {
-            "gamma" => Some(a.gamma),
-            "leak" => Some(a.leak),
-            "rho0" => Some(a.rho0),
-            "rho_max" => Some(a.rho_max),
-            _ => None,
-        }
-    };
-    match &sc.controller {
-        ControllerConfig::Cascade { config: c, .. } => match rest {
-            "lambda" => Some(c.lambda),
-            "k" => Some(c.k),
-            "time_scale" => Some(c.time_scale),
-            "rho" => Some(c.rho),
-            "eps" => Some(c.eps),
-            "theta_max" => Some(c.theta_max),
-            "gamma" => c.parameter_adaptation,
-            r => r
-                .strip_prefix("fuzzy.")
-                .and_then(|n| fuzzy_scale(&c.fuzzy, n))
-                .or_else(|| r.strip_prefix("adapt.").and_then(|n| bound(c.adapt.as_ref(), n))),
-        },
-        ControllerConfig::Robust { config: c, fuzzy, .. } => match rest {
-            "rho" => Some(c.gains.rho),
-            "eps" => Some(c.gains.eps),
-            r => r
-                .strip_prefix("fuzzy.")
-                .and_then(|n| fuzzy_scale(fuzzy, n))
-                .or_else(|| r.strip_prefix("adapt.").and_then(|n| bound(c.adapt.as_ref(), n))),
-        },
-        ControllerConfig::Fuzzy(f) => rest.strip_prefix("fuzzy.").and_then(|n| fuzzy_scale(f, n)),
-        ControllerConfig::Pid(c) => match rest {
-            "kp" => Some(c.kp),
-            "ki" => Some(c.ki),
-            "kd" => Some(c.kd),
-            "derivative_filter" => Some(c.derivative_filter),
-            "position_kp" => Some(c.position.kp),
-            "position_kd" => Some(c.position.kd),
-            "theta_max" => Some(c.position.theta_max),
-            _ => None,
-        },
-        ControllerConfig::PdFuzzy(c) => match rest {
-            "kp" => Some(c.kp),
-            "kd" => Some(c.kd),
-            "position_kp" => Some(c.position.kp),
-            "position_kd" => Some(c.position.kd),
-            "theta_max" => Some(c.position.theta_max),
-            r => r.strip_prefix("fuzzy.").and_then(|n| fuzzy_scale(&c.fuzzy, n)),
-        },
-        ControllerConfig::TakagiSugeno { config: c, .. } => (rest == "theta_m").then_some(c.theta_m),
-        // Only the designed gains are kept for these; their weights and poles have no number here.
-        ControllerConfig::StateFeedback { .. } | ControllerConfig::FeedbackLinearization { .. } => None,
-        ControllerConfig::OpenLoop(_) => None,
     }
 }
 
@@ -363,6 +280,7 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use twip_core::Params;
 
     fn parse(s: &str) -> Result<VarySpec, ArgError> {
         s.parse()

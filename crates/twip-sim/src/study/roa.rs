@@ -29,7 +29,7 @@
 
 use super::{ArgError, VERSION, csv, exact, fnv1a64, guarded, scenario_error_text};
 use crate::metrics::UPRIGHT_ANGLE;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Edit, Scenario, ScenarioError};
 use crate::simulate::run_scenario;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -212,8 +212,9 @@ pub enum RoaError {
 #[derive(Debug, Clone)]
 pub struct Roa {
     spec: RoaSpec,
-    /// (label, the scenario text rewritten for that kind; `None`: the scenario as given) per controller.
-    controllers: Vec<(String, Option<String>)>,
+    /// (label, the scenario for that kind with the base overrides) per controller; each cell is
+    /// it with the cell's initial tilt and rate as typed edits.
+    controllers: Vec<(String, Scenario)>,
     theta0: Vec<f64>,
     theta_dot0: Vec<f64>,
 }
@@ -248,7 +249,7 @@ impl Roa {
             });
         }
         let controllers = if spec.controllers.is_empty() {
-            vec![(base.controller.kind().to_string(), None)]
+            vec![(base.controller.kind().to_string(), base)]
         } else {
             let mut out = Vec::new();
             // Each kind runs with its own defaults: the `[controller]` table is replaced by
@@ -258,9 +259,9 @@ impl Roa {
                     kind: kind.clone(),
                     reason: e.to_string(),
                 };
-                let text = Scenario::text_for_kind(&spec.text, &spec.origin, kind).map_err(bad)?;
-                Scenario::from_toml_str(&text, &spec.origin, &spec.overrides).map_err(bad)?;
-                out.push((kind.clone(), Some(text)));
+                let sc = Scenario::from_toml_str_for_kind(&spec.text, &spec.origin, &spec.overrides, kind)
+                    .map_err(bad)?;
+                out.push((kind.clone(), sc));
             }
             out
         };
@@ -294,17 +295,14 @@ impl Roa {
     #[must_use]
     pub fn cell(&self, n: usize) -> RoaCell {
         let per = self.theta0.len() * self.theta_dot0.len();
-        let (label, text) = &self.controllers[n / per];
-        let text = text.as_deref().unwrap_or(&self.spec.text);
+        let (label, base) = &self.controllers[n / per];
         let theta0 = self.theta0[(n % per) / self.theta_dot0.len()];
         let theta_dot0 = self.theta_dot0[n % self.theta_dot0.len()];
-        let mut o = self.spec.overrides.clone();
-        o.push(format!("initial.theta={}", exact(theta0)));
-        o.push(format!("initial.theta_dot={}", exact(theta_dot0)));
         let hold = self.spec.hold;
         let result = guarded(|| {
-            let sc =
-                Scenario::from_toml_str(text, &self.spec.origin, &o).map_err(|e| scenario_error_text(&e))?;
+            let edits =
+                [Edit::number("initial.theta", theta0)?, Edit::number("initial.theta_dot", theta_dot0)?];
+            let sc = base.edited(&edits).map_err(|e| scenario_error_text(&e))?;
             let run = run_scenario(&sc, true)
                 .map_err(|e| csv::one_line(&format!("the simulation could not be completed: {e}")))?;
             Ok(classify(&run, hold))

@@ -23,7 +23,7 @@ use super::dist::{Dist, Sampler, VarySpec, scenario_value};
 use super::stats::{MetricStats, Z_95, wilson_interval};
 use super::{Shard, VERSION, fnv1a64, guarded, scenario_error_text};
 use crate::metrics::Summary;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Edit, Scenario, ScenarioError};
 use crate::simulate::{Run, SimError, run_scenario, run_scenario_pair};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -401,6 +401,8 @@ pub fn parse_runs_csv(text: &str) -> Result<(Vec<String>, Vec<RunRow>), String> 
 #[derive(Debug, Clone)]
 pub struct Sweep {
     spec: SweepSpec,
+    /// The scenario with the base overrides: each run is it with the run's draws as typed edits.
+    base: Scenario,
     samplers: Vec<Sampler>,
     keys: Vec<String>,
 }
@@ -431,25 +433,27 @@ impl Sweep {
             probes.push(s.probes(own));
             samplers.push(s);
         }
-        let with = |j: usize, value: &str| -> Vec<String> {
-            let mut o = spec.overrides.clone();
-            for (i, v) in spec.vary.iter().enumerate() {
-                o.push(format!("{}={}", v.key, if i == j { value } else { &probes[i][0] }));
-            }
-            o
+        let with = |j: usize, value: &str| -> Result<Vec<Edit>, String> {
+            spec.vary
+                .iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    Edit::parse(&format!("{}={}", v.key, if i == j { value } else { &probes[i][0] }))
+                })
+                .collect()
         };
         for (j, v) in spec.vary.iter().enumerate() {
             for value in &probes[j] {
-                Scenario::from_toml_str(&spec.text, &spec.origin, &with(j, value)).map_err(|e| {
-                    SweepError::Vary {
-                        arg: v.arg.clone(),
-                        reason: format!("the scenario does not accept `{}={value}`: {e}", v.key),
-                    }
-                })?;
+                let bad = |reason: String| SweepError::Vary {
+                    arg: v.arg.clone(),
+                    reason: format!("the scenario does not accept `{}={value}`: {reason}", v.key),
+                };
+                let edits = with(j, value).map_err(bad)?;
+                base.edited(&edits).map_err(|e| bad(e.to_string()))?;
             }
         }
         let keys = spec.vary.iter().map(|v| v.key.clone()).collect();
-        Ok(Self { spec, samplers, keys })
+        Ok(Self { spec, base, samplers, keys })
     }
 
     /// The inputs.
@@ -488,9 +492,14 @@ impl Sweep {
     /// The varied values of run `i`, from stream `i` of the seed, formatted as passed to `--set`.
     #[must_use]
     pub fn values(&self, i: u64) -> Vec<String> {
+        self.draws(i).into_iter().map(|(text, _)| text).collect()
+    }
+
+    /// The varied values of run `i` as text and as TOML values.
+    fn draws(&self, i: u64) -> Vec<(String, toml::Value)> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
         rng.set_stream(i);
-        self.samplers.iter().map(|s| s.draw(&mut rng, i)).collect()
+        self.samplers.iter().map(|s| s.draw_typed(&mut rng, i)).collect()
     }
 
     /// The `--set` overrides of run `i`: the base ones, then `KEY=value` for each varied key.
@@ -504,12 +513,12 @@ impl Sweep {
     /// Runs run `i` (no recording). Its scenario has `noise_stream = i`.
     #[must_use]
     pub fn run_one(&self, i: u64) -> RunRow {
-        let values = self.values(i);
+        let draws = self.draws(i);
         let result = guarded(|| {
-            let sc = self.scenario(i, &values)?;
+            let sc = self.scenario(i, &draws)?;
             metrics_of(run_scenario(&sc, false))
         });
-        RunRow { run: i, values, result }
+        RunRow { run: i, values: draws.into_iter().map(|(text, _)| text).collect(), result }
     }
 
     /// Runs `i` and `j` advanced in lock step on this thread ([`run_scenario_pair`]): the same
@@ -517,9 +526,9 @@ impl Sweep {
     /// load runs nothing; a panic reruns both alone, so that it is reported against its own run.
     #[must_use]
     pub fn run_two(&self, i: u64, j: u64) -> [RunRow; 2] {
-        let (vi, vj) = (self.values(i), self.values(j));
+        let (di, dj) = (self.draws(i), self.draws(j));
         let pair = guarded(|| {
-            Ok(match (self.scenario(i, &vi), self.scenario(j, &vj)) {
+            Ok(match (self.scenario(i, &di), self.scenario(j, &dj)) {
                 (Ok(a), Ok(b)) => {
                     let (ra, rb) = run_scenario_pair(&a, &b);
                     (metrics_of(ra), metrics_of(rb))
@@ -530,20 +539,25 @@ impl Sweep {
                 ),
             })
         });
+        let text = |d: Vec<(String, toml::Value)>| d.into_iter().map(|(t, _)| t).collect();
         match pair {
-            Ok((ri, rj)) => {
-                [RunRow { run: i, values: vi, result: ri }, RunRow { run: j, values: vj, result: rj }]
-            }
+            Ok((ri, rj)) => [
+                RunRow { run: i, values: text(di), result: ri },
+                RunRow { run: j, values: text(dj), result: rj },
+            ],
             Err(_) => [self.run_one(i), self.run_one(j)],
         }
     }
 
     /// The validated scenario of run `i` with its drawn `values`, on noise stream `i`.
-    fn scenario(&self, i: u64, values: &[String]) -> Result<Scenario, String> {
-        let mut overrides = self.spec.overrides.clone();
-        overrides.extend(self.keys.iter().zip(values).map(|(k, v)| format!("{k}={v}")));
-        let mut sc = Scenario::from_toml_str(&self.spec.text, &self.spec.origin, &overrides)
-            .map_err(|e| scenario_error_text(&e))?;
+    fn scenario(&self, i: u64, draws: &[(String, toml::Value)]) -> Result<Scenario, String> {
+        let edits = self
+            .keys
+            .iter()
+            .zip(draws)
+            .map(|(k, (text, value))| Edit::new(k, text, value.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut sc = self.base.edited(&edits).map_err(|e| scenario_error_text(&e))?;
         sc.noise_stream = i;
         Ok(sc)
     }

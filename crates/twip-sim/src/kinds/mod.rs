@@ -1,0 +1,391 @@
+//! The registry of controller kinds: every kind a scenario may name is described once, here.
+//!
+//! A kind is a [`KindEntry`] (its name, one line about it, its documented `[controller]` keys,
+//! whether it closes the loop, and its validation, which turns the kind's table into a validated
+//! [`ControllerConfig`]) plus, for the built-in kinds, a settings type implementing [`Kind`]
+//! (how it is built, its plot subtitle, the numeric value of each key a sweep may vary, its
+//! belief of the plant). Scenario validation, `twip compare --controllers all`, `twip roa`,
+//! sweeps, figures and the CLI all read this one table ([`Registry::builtin`]).
+//!
+//! The built-in settings types are listed once in the `kinds!` invocation below, which generates
+//! [`ControllerConfig`] and [`AnyController`] (one enum each: the loop stays generic, with no
+//! dynamic dispatch on the hot path). A kind from outside this crate (a test fixture, an
+//! experiment) needs no variant: it implements [`custom::CustomKind`] and is added to a
+//! [`Registry`] with one entry (see `docs/CONTROLLERS.md`, "Adding a controller").
+//!
+//! ```
+//! use twip_sim::kinds::Registry;
+//! let reg = Registry::builtin();
+//! assert!(reg.closed_loop_kinds().contains(&"lqr"));
+//! assert!(!reg.closed_loop_kinds().contains(&"open_loop"));
+//! assert!(reg.entry("pid").unwrap().keys().any(|k| k.key == "kp"));
+//! ```
+
+mod cascade;
+pub(crate) mod common;
+pub mod custom;
+mod feedback_linearization;
+mod fuzzy;
+mod open_loop;
+mod pd_fuzzy;
+mod pid;
+mod robust;
+mod state_feedback;
+mod takagi_sugeno;
+
+pub use cascade::CascadeSettings;
+pub use common::{FuzzySpec, GainSpec};
+pub use feedback_linearization::FeedbackLinearizationSettings;
+pub use fuzzy::FuzzySettings;
+pub use open_loop::{OpenLoop, OpenLoopSettings, TorqueSpec};
+pub use pd_fuzzy::PdFuzzySettings;
+pub use pid::PidSettings;
+pub use robust::RobustSettings;
+pub use state_feedback::{StateFeedbackDesign, StateFeedbackSettings};
+pub use takagi_sugeno::TakagiSugenoSettings;
+
+use crate::plant::Actuation;
+use crate::scenario::ScenarioError;
+use crate::scenario::validate::Context;
+use serde::Deserialize;
+use std::borrow::Cow;
+use twip_core::{Controller, ParamError, Params, Setpoint, State};
+
+/// The controller used when `[controller]` is absent or has no `kind`: the paper's cascade.
+pub const DEFAULT_CONTROLLER: &str = "adaptive_robust_fuzzy";
+
+/// One documented `[controller]` key of a kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct KeyDoc {
+    /// The key under `[controller]` (dotted for sub-tables: `fuzzy.e_scale`).
+    pub key: &'static str,
+    /// Its default, as written in a scenario file (or a word: `none`, `derived`).
+    pub default: &'static str,
+    /// What it means, with its unit.
+    pub doc: &'static str,
+    /// `true` when the key is one number a sweep may vary with `pct(p)` (its validated value is
+    /// known: [`ControllerConfig::value`]).
+    pub numeric: bool,
+}
+
+/// Everything a kind's validation needs besides its table.
+pub struct KindCx<'a, 'c> {
+    pub(crate) ctx: &'a Context<'c>,
+    /// The kind being validated.
+    pub kind: &'static str,
+    /// How the plant is actuated.
+    pub actuation: Actuation,
+    /// The controller's sample period \[s\] (for discrete designs).
+    pub control_period: f64,
+}
+
+impl KindCx<'_, '_> {
+    /// Deserializes the kind's table (without `kind`) into its spec; an unknown key is named
+    /// with its line.
+    pub fn spec<T: for<'de> Deserialize<'de>>(&self, table: toml::Table) -> Result<T, ScenarioError> {
+        common::kind_spec(self.ctx, self.kind, table)
+    }
+
+    /// An error about `key` (a dotted scenario key), located in the file or its `--set`.
+    #[must_use]
+    pub fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        self.ctx.err(key, message)
+    }
+
+    /// `v` (or `default`), which must be a finite number greater than 0.
+    pub fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+        self.ctx.positive(key, v, default)
+    }
+
+    /// `v` (or `default`), which must be a finite number, 0 or greater.
+    pub fn nonnegative(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+        self.ctx.nonnegative(key, v, default)
+    }
+
+    /// `[controller.nominal]`: the controller's belief of the plant.
+    pub fn nominal(
+        &self,
+        spec: Option<&crate::scenario::spec::ParamsSpec>,
+    ) -> Result<Params<f64>, ScenarioError> {
+        common::nominal(self.ctx, spec)
+    }
+}
+
+/// Validation of one kind: its `[controller]` table (without `kind`) into a configuration.
+pub type Validate = fn(&KindCx<'_, '_>, toml::Table) -> Result<ControllerConfig, ScenarioError>;
+
+/// One controller kind, described once.
+#[derive(Debug)]
+pub struct KindEntry {
+    /// The scenario's `kind` string.
+    pub name: &'static str,
+    /// One line: what it is and where it comes from.
+    pub summary: &'static str,
+    /// Its `[controller]` keys (besides `kind`), with defaults, in groups (groups are shared
+    /// between kinds; [`KindEntry::keys`] flattens them).
+    pub key_groups: &'static [&'static [KeyDoc]],
+    /// `false` for open loop (no feedback: not compared, no region of attraction).
+    pub closed_loop: bool,
+    /// `true` when it runs on the fully actuated twin (`plant.actuation = "fully_actuated"`).
+    pub fully_actuated: bool,
+    /// Validation and load-time design.
+    pub validate: Validate,
+}
+
+impl KindEntry {
+    /// Every documented key of the kind.
+    pub fn keys(&self) -> impl Iterator<Item = &'static KeyDoc> {
+        self.key_groups.iter().flat_map(|g| g.iter())
+    }
+}
+
+/// The built-in kinds, in the order `--controllers all` runs them.
+static BUILTIN: [&KindEntry; 12] = [
+    &cascade::ADAPTIVE_ROBUST_FUZZY,
+    &cascade::SLOTINE_LI,
+    &robust::ENTRY,
+    &fuzzy::ENTRY,
+    &state_feedback::LQR,
+    &state_feedback::DLQR,
+    &state_feedback::POLE_PLACEMENT,
+    &pid::ENTRY,
+    &pd_fuzzy::ENTRY,
+    &feedback_linearization::ENTRY,
+    &takagi_sugeno::ENTRY,
+    &open_loop::ENTRY,
+];
+
+/// A table of controller kinds: the built-in ones, optionally with more.
+#[derive(Clone, Debug)]
+pub struct Registry {
+    entries: Cow<'static, [&'static KindEntry]>,
+}
+
+static BUILTIN_REGISTRY: Registry = Registry { entries: Cow::Borrowed(&BUILTIN) };
+
+impl Registry {
+    /// The kinds twip ships.
+    #[must_use]
+    pub fn builtin() -> &'static Registry {
+        &BUILTIN_REGISTRY
+    }
+
+    /// This registry with `entry` added (or replacing the entry of the same name).
+    #[must_use]
+    pub fn with(&self, entry: &'static KindEntry) -> Registry {
+        let mut entries: Vec<&'static KindEntry> =
+            self.entries.iter().copied().filter(|e| e.name != entry.name).collect();
+        entries.push(entry);
+        Registry { entries: Cow::Owned(entries) }
+    }
+
+    /// Every entry, in order.
+    #[must_use]
+    pub fn entries(&self) -> &[&'static KindEntry] {
+        &self.entries
+    }
+
+    /// The entry named `name`.
+    #[must_use]
+    pub fn entry(&self, name: &str) -> Option<&'static KindEntry> {
+        self.entries.iter().copied().find(|e| e.name == name)
+    }
+
+    /// Every kind's name, in order.
+    #[must_use]
+    pub fn names(&self) -> Vec<&'static str> {
+        self.entries.iter().map(|e| e.name).collect()
+    }
+
+    /// Every closed-loop kind (all but `"open_loop"`): what `twip compare --controllers all` runs.
+    #[must_use]
+    pub fn closed_loop_kinds(&self) -> Vec<&'static str> {
+        self.entries.iter().filter(|e| e.closed_loop).map(|e| e.name).collect()
+    }
+}
+
+/// What a built-in kind's validated settings provide.
+pub trait Kind {
+    /// The controller the settings build.
+    type Controller: Controller<f64>;
+    /// The scenario's `kind` string.
+    fn kind(&self) -> &'static str;
+    /// Builds a fresh controller (the settings were validated at load time).
+    fn build(&self) -> Result<Self::Controller, ParamError>;
+    /// One line of the controller's settings, for plots.
+    fn subtitle(&self) -> String;
+    /// The validated value of `key` (below `controller.`), where it is one number.
+    fn value(&self, key: &str) -> Option<f64>;
+    /// The controller's belief of the plant (`None` for open loop).
+    fn nominal(&self) -> Option<&Params<f64>>;
+}
+
+/// Generates [`ControllerConfig`] and [`AnyController`] from the list of built-in settings types.
+macro_rules! kinds {
+    ($($variant:ident($settings:ty)),* $(,)?) => {
+        /// A validated controller configuration (the `[controller]` table of a scenario), one
+        /// variant per built-in settings type and [`custom::CustomSettings`] for the rest.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum ControllerConfig {
+            $(
+                #[doc = concat!("See [`", stringify!($settings), "`].")]
+                $variant($settings),
+            )*
+            /// A kind from outside the built-in set (dynamic dispatch).
+            Custom(custom::CustomSettings),
+        }
+
+        /// Any controller twip can simulate, built from a [`ControllerConfig`].
+        #[derive(Debug)]
+        pub enum AnyController {
+            $(
+                #[doc = concat!("Built from [`", stringify!($settings), "`].")]
+                $variant(<$settings as Kind>::Controller),
+            )*
+            /// A kind from outside the built-in set.
+            Custom(Box<dyn custom::DynController>),
+        }
+
+        impl ControllerConfig {
+            /// The scenario's `kind` string of this controller.
+            #[must_use]
+            pub fn kind(&self) -> &'static str {
+                match self {
+                    $(Self::$variant(s) => s.kind(),)*
+                    Self::Custom(c) => c.kind(),
+                }
+            }
+
+            /// Builds a fresh controller (configurations were validated at load time).
+            pub fn build(&self) -> Result<AnyController, ParamError> {
+                Ok(match self {
+                    $(Self::$variant(s) => AnyController::$variant(s.build()?),)*
+                    Self::Custom(c) => AnyController::Custom(c.build()?),
+                })
+            }
+
+            /// One line of the controller's settings, for plots.
+            #[must_use]
+            pub fn subtitle(&self) -> String {
+                match self {
+                    $(Self::$variant(s) => s.subtitle(),)*
+                    Self::Custom(c) => c.subtitle(),
+                }
+            }
+
+            /// The validated value of the dotted key `key` below `controller.` (`"k"`,
+            /// `"fuzzy.e_scale"`, `"nominal.body_mass"`), where it is one number.
+            #[must_use]
+            pub fn value(&self, key: &str) -> Option<f64> {
+                if let Some(name) = key.strip_prefix("nominal.") {
+                    return self.nominal().and_then(|p| p.get(name));
+                }
+                match self {
+                    $(Self::$variant(s) => s.value(key),)*
+                    Self::Custom(c) => c.value(key),
+                }
+            }
+
+            /// The controller's belief of the plant (`None` for open loop).
+            #[must_use]
+            pub fn nominal(&self) -> Option<&Params<f64>> {
+                match self {
+                    $(Self::$variant(s) => s.nominal(),)*
+                    Self::Custom(c) => c.nominal(),
+                }
+            }
+        }
+
+        macro_rules! forward {
+            ($self_:ident, $c:ident => $e:expr) => {
+                match $self_ {
+                    $(AnyController::$variant($c) => $e,)*
+                    AnyController::Custom($c) => $e,
+                }
+            };
+        }
+    };
+}
+
+kinds! {
+    OpenLoop(OpenLoopSettings),
+    Cascade(CascadeSettings),
+    Robust(RobustSettings),
+    Fuzzy(FuzzySettings),
+    StateFeedback(StateFeedbackSettings),
+    Pid(PidSettings),
+    PdFuzzy(PdFuzzySettings),
+    FeedbackLinearization(FeedbackLinearizationSettings),
+    TakagiSugeno(TakagiSugenoSettings),
+}
+
+impl ControllerConfig {
+    /// The open-loop torque signal, evaluated at every integrator stage, if this is open loop.
+    #[must_use]
+    pub fn open_loop_signal(&self) -> Option<&crate::signal::TorqueSignal> {
+        match self {
+            Self::OpenLoop(s) => Some(&s.signal),
+            _ => None,
+        }
+    }
+}
+
+impl Controller<f64> for AnyController {
+    #[inline]
+    fn control(&mut self, t: f64, dt: f64, s: &State<f64>, sp: &Setpoint<f64>) -> f64 {
+        forward!(self, c => c.control(t, dt, s, sp))
+    }
+    fn reset(&mut self) {
+        forward!(self, c => c.reset())
+    }
+    fn theta_ref(&self) -> f64 {
+        forward!(self, c => c.theta_ref())
+    }
+    fn signal_names(&self) -> &'static [&'static str] {
+        forward!(self, c => c.signal_names())
+    }
+    fn signals(&self, out: &mut [f64]) {
+        forward!(self, c => c.signals(out))
+    }
+    fn generalized_force(&self) -> Option<[f64; 2]> {
+        forward!(self, c => c.generalized_force())
+    }
+}
+
+/// Validates a `[controller]` table against `registry`: picks the kind (default: the paper's
+/// cascade), checks it suits the plant's actuation, and hands the rest of the table to the kind.
+pub(crate) fn validate(
+    ctx: &Context<'_>,
+    registry: &Registry,
+    mut table: toml::Table,
+    actuation: Actuation,
+    control_period: f64,
+) -> Result<ControllerConfig, ScenarioError> {
+    let names = registry.names();
+    let kind = match table.remove("kind") {
+        None => DEFAULT_CONTROLLER.to_string(),
+        Some(toml::Value::String(s)) => s,
+        Some(other) => {
+            return Err(ctx.err(
+                "controller.kind",
+                format!("must be a string (got {other}); allowed: {}", common::quoted(&names)),
+            ));
+        }
+    };
+    let name = ctx.choice("controller.kind", Some(&kind), DEFAULT_CONTROLLER, &names)?;
+    let Some(entry) = registry.entry(name) else {
+        return Err(ctx.err("controller.kind", format!("`{name}` is not registered")));
+    };
+    if actuation == Actuation::FullyActuated && !entry.fully_actuated {
+        let ok: Vec<&str> = registry.entries().iter().filter(|e| e.fully_actuated).map(|e| e.name).collect();
+        return Err(ctx.err(
+            "plant.actuation",
+            format!(
+                "\"fully_actuated\" works with controller kinds {} only (got \"{name}\")",
+                ok.iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(" and ")
+            ),
+        ));
+    }
+    let cx = KindCx { ctx, kind: entry.name, actuation, control_period };
+    (entry.validate)(&cx, table)
+}

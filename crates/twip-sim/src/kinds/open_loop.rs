@@ -1,0 +1,137 @@
+//! `"open_loop"`: no feedback, the torque is a function of time.
+
+use super::common::key;
+use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
+use crate::scenario::ScenarioError;
+use crate::signal::{TorqueSignal, parse_torque_csv};
+use serde::Deserialize;
+use std::path::PathBuf;
+use twip_core::{Controller, ParamError, Params, Setpoint, State};
+
+const KEYS: [KeyDoc; 1] = [key(
+    "torque",
+    "{ kind = \"constant\", value = 0 }",
+    "the torque [N·m]: { kind = \"constant\", value }, { kind = \"sine\", amplitude, omega, phase } or { kind = \"file\", path } (CSV t,tau, relative to the scenario)",
+    false,
+)];
+
+/// Open loop.
+pub(super) static ENTRY: KindEntry = KindEntry {
+    name: "open_loop",
+    summary: "no feedback: the torque is a function of time (a constant, a sine, or a CSV file)",
+    key_groups: &[&KEYS],
+    closed_loop: false,
+    fully_actuated: true,
+    validate,
+};
+
+/// `[controller]` with `kind = "open_loop"`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OpenLoopSpec {
+    /// The torque signal.
+    pub torque: Option<TorqueSpec>,
+}
+
+/// An open-loop torque signal.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TorqueSpec {
+    /// `{ kind = "constant", value }` [N·m].
+    Constant {
+        /// [N·m]
+        #[serde(default)]
+        value: f64,
+    },
+    /// `{ kind = "sine", amplitude, omega, phase }`.
+    Sine {
+        /// [N·m]
+        amplitude: f64,
+        /// [rad/s]
+        omega: f64,
+        /// \[rad\]
+        #[serde(default)]
+        phase: f64,
+    },
+    /// `{ kind = "file", path }`: CSV `t,tau`, linearly interpolated; relative to the scenario file.
+    File {
+        /// Path of the CSV file.
+        path: String,
+    },
+}
+
+/// The validated settings of `"open_loop"`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenLoopSettings {
+    /// The torque as a function of time.
+    pub signal: TorqueSignal,
+}
+
+fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
+    let spec: OpenLoopSpec = cx.spec(table)?;
+    Ok(ControllerConfig::OpenLoop(OpenLoopSettings { signal: torque(cx, spec.torque)? }))
+}
+
+fn torque(cx: &KindCx<'_, '_>, spec: Option<TorqueSpec>) -> Result<TorqueSignal, ScenarioError> {
+    let ctx = cx.ctx;
+    let key = |f: &str| format!("controller.torque.{f}");
+    Ok(match spec {
+        None => TorqueSignal::Constant { value: 0.0 },
+        Some(TorqueSpec::Constant { value }) => {
+            TorqueSignal::Constant { value: ctx.finite(&key("value"), Some(value), 0.0)? }
+        }
+        Some(TorqueSpec::Sine { amplitude, omega, phase }) => TorqueSignal::Sine {
+            amplitude: ctx.finite(&key("amplitude"), Some(amplitude), 0.0)?,
+            omega: ctx.finite(&key("omega"), Some(omega), 0.0)?,
+            phase: ctx.finite(&key("phase"), Some(phase), 0.0)?,
+        },
+        Some(TorqueSpec::File { path }) => {
+            let p = match &ctx.dir {
+                Some(d) => d.join(&path),
+                None => PathBuf::from(&path),
+            };
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| ctx.err(&key("path"), format!("cannot read `{}`: {e}", p.display())))?;
+            parse_torque_csv(&text).map_err(|e| ctx.err(&key("path"), format!("`{}`: {e}", p.display())))?
+        }
+    })
+}
+
+impl Kind for OpenLoopSettings {
+    type Controller = OpenLoop;
+
+    fn kind(&self) -> &'static str {
+        ENTRY.name
+    }
+
+    fn build(&self) -> Result<Self::Controller, ParamError> {
+        Ok(OpenLoop { signal: self.signal.clone() })
+    }
+
+    fn subtitle(&self) -> String {
+        "controller: open_loop".to_string()
+    }
+
+    fn value(&self, _key: &str) -> Option<f64> {
+        None
+    }
+
+    fn nominal(&self) -> Option<&Params<f64>> {
+        None
+    }
+}
+
+/// An open-loop "controller": reports `tau(t)` at each sample (the loop evaluates the signal at
+/// every integrator stage itself).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenLoop {
+    /// The torque signal.
+    pub signal: TorqueSignal,
+}
+
+impl Controller<f64> for OpenLoop {
+    fn control(&mut self, t: f64, _dt: f64, _s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
+        self.signal.at(t)
+    }
+    fn reset(&mut self) {}
+}

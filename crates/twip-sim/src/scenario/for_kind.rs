@@ -1,0 +1,86 @@
+//! A scenario run with another controller kind and that kind's defaults (what `twip compare`
+//! and `twip roa --controllers` run): the file's `[controller]` table is replaced by
+//! `{ kind, nominal }`, so one kind's keys never reach another.
+
+use super::overrides::{edits_of, parse_with_edits, toml_error};
+use super::{Scenario, ScenarioError, Source};
+use crate::kinds::Registry;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+impl Scenario {
+    /// The scenario at `path` run with controller `kind` and that kind's defaults: the file's
+    /// `[controller]` table is replaced by `{ kind, nominal }` (only `[controller.nominal]`, the
+    /// belief, is kept, so one kind's keys never reach another), then the `--set` overrides apply.
+    /// Everything else (plant, start, reference, effects, seed) is the file's. This is what
+    /// `twip compare` runs. The scenario's `text` is the rewritten table, so that it reproduces
+    /// the run.
+    pub fn from_file_for_kind(path: &Path, overrides: &[String], kind: &str) -> Result<Self, ScenarioError> {
+        let (text, origin) = super::read_text(path)?;
+        Self::load_for_kind(&text, &origin, path.parent(), overrides, kind)
+    }
+
+    /// [`from_file_for_kind`](Self::from_file_for_kind) for the built-in default scenario.
+    pub fn default_for_kind(overrides: &[String], kind: &str) -> Result<Self, ScenarioError> {
+        Self::load_for_kind(super::DEFAULT_SCENARIO, "<built-in default scenario>", None, overrides, kind)
+    }
+
+    /// [`from_file_for_kind`](Self::from_file_for_kind) for a scenario given as text (relative
+    /// paths resolve as in [`Scenario::from_toml_str`]).
+    pub fn from_toml_str_for_kind(
+        text: &str,
+        origin: &str,
+        overrides: &[String],
+        kind: &str,
+    ) -> Result<Self, ScenarioError> {
+        let dir = Path::new(origin).parent().filter(|d| !d.as_os_str().is_empty());
+        Self::load_for_kind(text, origin, dir, overrides, kind)
+    }
+
+    fn load_for_kind(
+        text: &str,
+        origin: &str,
+        dir: Option<&Path>,
+        overrides: &[String],
+        kind: &str,
+    ) -> Result<Self, ScenarioError> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+        let (_, rewritten) = Self::table_for_kind(table, origin, kind)?;
+        let edits = edits_of(origin, overrides)?;
+        // Loaded from the rewritten text, so that errors point into the text the run records.
+        let (doc, spec) = parse_with_edits(&rewritten, origin, &edits)?;
+        let source = Source {
+            doc: Arc::new(doc),
+            edits,
+            dir: dir.map(PathBuf::from),
+            registry: Registry::builtin().clone(),
+        };
+        Self::validated(&rewritten, origin, spec, source)
+    }
+
+    /// The scenario text with its `[controller]` table replaced by `{ kind, nominal }` (see
+    /// [`from_file_for_kind`](Self::from_file_for_kind)).
+    pub fn text_for_kind(text: &str, origin: &str, kind: &str) -> Result<String, ScenarioError> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+        Self::table_for_kind(table, origin, kind).map(|(_, text)| text)
+    }
+
+    /// The table with its `[controller]` replaced, and its text.
+    fn table_for_kind(
+        mut table: toml::Table,
+        origin: &str,
+        kind: &str,
+    ) -> Result<(toml::Table, String), ScenarioError> {
+        let nominal = table.get("controller").and_then(|c| c.get("nominal")).cloned();
+        let mut ctl = toml::Table::new();
+        ctl.insert("kind".into(), toml::Value::String(kind.to_string()));
+        if let Some(n) = nominal {
+            ctl.insert("nominal".into(), n);
+        }
+        table.insert("controller".into(), toml::Value::Table(ctl));
+        let text = toml::to_string(&table).map_err(|e| {
+            ScenarioError::at_key(origin, "controller", format!("cannot rewrite the table: {e}"))
+        })?;
+        Ok((table, text))
+    }
+}
