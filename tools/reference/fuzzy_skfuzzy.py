@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference values of the paper's Table-1 fuzzy system (CONVENTIONS.md, "Fuzzy balance
+"""Reference values of the paper's Table-1 fuzzy system (docs/CONVENTIONS.md, "Fuzzy balance
 controller") computed with scikit-fuzzy, for crates/twip-core/tests/fuzzy_skfuzzy.rs.
 
 Pinned versions (the CSV in the repo was produced with exactly these):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Independent reference trajectories for twip's open-loop scenarios.
 
-Integrates eqs 4.3/4.4 of the paper (as fixed in CONVENTIONS.md) with scipy's DOP853 at
+Integrates eqs 4.3/4.4 of the paper (as fixed in docs/CONVENTIONS.md) with scipy's DOP853 at
 rtol = atol = 1e-13, written here from scratch (no twip code), and writes one CSV per scenario
 into crates/twip-sim/tests/data/ with the state every 10 ms. twip's RK4 at 1 ms must agree to
 1e-6 in every state (crates/twip-sim/tests/open_loop_reference.rs).

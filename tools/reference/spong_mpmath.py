@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Independent high-precision evaluation of Spong's robust law (paper eqs 2.3-2.8, corrected as in
-CONVENTIONS.md: rho/eps in the boundary layer) for random cases in both branches.
+docs/CONVENTIONS.md: rho/eps in the boundary layer) for random cases in both branches.
 
-Written from CONVENTIONS.md with mpmath at 50 significant digits, no twip code. Writes
+Written from docs/CONVENTIONS.md with mpmath at 50 significant digits, no twip code. Writes
 crates/twip-core/tests/data/spong_mpmath.csv; crates/twip-core/tests/spong_reference.rs checks
 twip's f64 law against it to 1e-12 relative.
 

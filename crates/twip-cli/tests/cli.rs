@@ -119,7 +119,7 @@ fn linearize_json_has_the_unstable_pole() {
     assert_eq!(v["B"].as_array().unwrap().len(), 4);
     let max_re =
         v["eigenvalues"].as_array().unwrap().iter().map(|e| e[0].as_f64().unwrap()).fold(f64::MIN, f64::max);
-    // CONVENTIONS.md: the open-loop upright has an unstable pole near +7.5 rad/s.
+    // docs/CONVENTIONS.md: the open-loop upright has an unstable pole near +7.5 rad/s.
     assert!((max_re - 7.53).abs() < 0.01, "{max_re}");
 }
 

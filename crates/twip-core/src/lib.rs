@@ -9,7 +9,7 @@
 //! single-precision FPU) and `f64` (the simulator).
 //!
 //! Conventions (state order `[x, theta, x_dot, theta_dot]`, signs, SI units) are those of
-//! `CONVENTIONS.md`; `theta > 0` leans toward `+x`, `tau > 0` drives the robot toward `+x`.
+//! `docs/CONVENTIONS.md`; `theta > 0` leans toward `+x`, `tau > 0` drives the robot toward `+x`.
 //!
 //! ```
 //! use twip_core::{Model, Params, State};

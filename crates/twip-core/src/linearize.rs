@@ -94,7 +94,7 @@ mod tests {
 
     #[test]
     fn unstable_pole_near_7_5() {
-        // CONVENTIONS.md sanity fact: the open-loop upright has an unstable pole near +7.5 rad/s.
+        // docs/CONVENTIONS.md sanity fact: the open-loop upright has an unstable pole near +7.5 rad/s.
         let lin = linearize(&Model::try_new(Params::<f64>::paper()).unwrap());
         let p = lin.unstable_pole();
         assert!((p - 7.53).abs() < 0.01, "{p}");

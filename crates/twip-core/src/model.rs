@@ -1,4 +1,4 @@
-//! The nonlinear plant (paper eqs 4.3/4.4, CONVENTIONS.md) and the Slotine–Li regressor.
+//! The nonlinear plant (paper eqs 4.3/4.4, docs/CONVENTIONS.md) and the Slotine–Li regressor.
 //!
 //! ```text
 //! | pi1            pi2 cos(theta) | | x_ddot     |   | tau / r + pi2 sin(theta) theta_dot^2 |
@@ -171,7 +171,7 @@ mod tests {
 
     #[test]
     fn sign_conventions() {
-        // CONVENTIONS.md: tau > 0 gives theta_ddot < 0 and x_ddot > 0.
+        // docs/CONVENTIONS.md: tau > 0 gives theta_ddot < 0 and x_ddot > 0.
         let d = model().derivative(&State::upright(), 0.1);
         assert!(d.x_dot > 0.0 && d.theta_dot < 0.0);
         // Gravity tips a forward-leaning body further forward.

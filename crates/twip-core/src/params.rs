@@ -69,7 +69,7 @@ impl<T: Real> Params<T> {
         ])
     }
 
-    /// The lumped parameters `pi = [pi1, pi2, pi3, pi4]` of CONVENTIONS.md.
+    /// The lumped parameters `pi = [pi1, pi2, pi3, pi4]` of docs/CONVENTIONS.md.
     #[must_use]
     pub fn pi(&self) -> Pi<T> {
         let (mw, jw, mp, jp, l, r, g) = (

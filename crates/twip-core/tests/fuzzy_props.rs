@@ -41,7 +41,7 @@ proptest! {
         prop_assert!((p + n).abs() <= 1e-12, "({a}, {b}): {p} vs {n}");
     }
 
-    /// "u_n rises with e and de" (CONVENTIONS.md) holds only coarsely for max-min inference:
+    /// "u_n rises with e and de" (docs/CONVENTIONS.md) holds only coarsely for max-min inference:
     /// the exact Table-1 surface is NOT monotone (see `table1_surface_is_not_monotone` for the
     /// worst dip, 0.04526 in centroid, confirmed by an independent numpy integration). This
     /// bounds the dip: a broken engine (wrong table, wrong edge, sign error) dips far more.

@@ -10,7 +10,7 @@ fn table1() -> Mamdani<f64, 5> {
     Mamdani::table1()
 }
 
-/// Hand derivations (CONVENTIONS.md partition: centres -1, -0.5, 0, 0.5, 1, half-width 0.5;
+/// Hand derivations (docs/CONVENTIONS.md partition: centres -1, -0.5, 0, 0.5, 1, half-width 0.5;
 /// `mu` of an input between centres c_k < x < c_k+1 is `(c_k+1 - x)/0.5` for set k and
 /// `(x - c_k)/0.5` for set k+1).
 #[test]

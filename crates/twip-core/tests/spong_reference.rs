@@ -1,6 +1,6 @@
 //! Spong's robust law against an independent 50-digit evaluation (mpmath) on 200 random cases,
 //! 100 in each branch of eq 2.8. Expected values: `tests/data/spong_mpmath.csv`, made by
-//! `tools/reference/spong_mpmath.py` from CONVENTIONS.md (no twip code). Bound: 1e-12 relative
+//! `tools/reference/spong_mpmath.py` from docs/CONVENTIONS.md (no twip code). Bound: 1e-12 relative
 //! (vector norm of the error over the norm of the force).
 
 use twip_core::control::spong::{RobustGains, spong_law};

@@ -1,7 +1,7 @@
 //! Open-loop runs of the shipped scenarios against an independent integration.
 //!
 //! Expected values: `tests/data/<scenario>.csv`, made by `tools/reference/open_loop_scipy.py`
-//! (scipy DOP853, rtol = atol = 1e-13, the equations re-derived from CONVENTIONS.md in numpy, no
+//! (scipy DOP853, rtol = atol = 1e-13, the equations re-derived from docs/CONVENTIONS.md in numpy, no
 //! twip code). twip's RK4 at 1 ms must agree to 1e-6 in every state.
 
 use std::path::PathBuf;

@@ -20,7 +20,7 @@
 //! saturate where the fuzzy torque does (`|e| > E`, `|de| > DE`, `|τ_fuzzy| ≤ 5U/6`), and smooths
 //! the kinks of the max–min surface on its axes. Signs as in [`super::pid`]: positive gains with
 //! `e = θ − θ_ref` are stabilizing (`τ > 0` makes `θ'' < 0`), and `τ = +U u_n` is the stabilizing
-//! sign of Table 1 (CONVENTIONS.md).
+//! sign of Table 1 (docs/CONVENTIONS.md).
 //!
 //! # Discretization
 //!

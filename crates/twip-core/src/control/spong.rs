@@ -1,5 +1,5 @@
 //! Spong's robust control law with a boundary layer (paper eqs 2.3–2.8, corrected as in
-//! CONVENTIONS.md), its adaptive uncertainty bound, and Slotine–Li parameter adaptation.
+//! docs/CONVENTIONS.md), its adaptive uncertainty bound, and Slotine–Li parameter adaptation.
 //!
 //! With `q = [x, theta]`, `q_d = [x_d, 0]`:
 //! ```text

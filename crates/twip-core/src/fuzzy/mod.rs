@@ -1,5 +1,5 @@
 //! Mamdani fuzzy inference and the paper's fuzzy balance controller (paper section 3, Table 1;
-//! `CONVENTIONS.md`, "Fuzzy balance controller").
+//! `docs/CONVENTIONS.md`, "Fuzzy balance controller").
 //!
 //! # Equations
 //!
