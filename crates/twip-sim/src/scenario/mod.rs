@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use twip_core::{Model, Params, Reference, State};
 
 /// The built-in default scenario: the paper's Fig. 4 (`scenarios/fig4.toml`, compiled in).
-pub const DEFAULT_SCENARIO: &str = include_str!("../../../../scenarios/fig4.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("fig4.toml");
 
 /// Reads a scenario file: its text and its origin (the path as displayed in errors).
 pub(crate) fn read_text(path: &Path) -> Result<(String, String), ScenarioError> {
