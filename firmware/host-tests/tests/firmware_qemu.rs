@@ -11,8 +11,6 @@
 //! Without `qemu-system-arm` or the `thumbv7em-none-eabihf` standard library the test prints
 //! `skipped: ...` and passes, unless the variable `CI` is set: then it fails.
 
-mod common;
-
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -69,6 +67,11 @@ rho0 = 0.3
 rho_max = 1.0
 "#;
 
+/// The repository root (this crate is `firmware/host-tests`).
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+}
+
 /// Skips (prints and returns `true`) or, on CI, fails.
 fn missing(what: &str) -> bool {
     if std::env::var_os("CI").is_some() {
@@ -98,14 +101,13 @@ fn target_installed() -> bool {
 fn firmware_target_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     // <target>/<profile>/deps/<test binary>
-    let target =
-        exe.ancestors().nth(3).map(Path::to_path_buf).unwrap_or_else(|| common::root().join("target"));
+    let target = exe.ancestors().nth(3).map(Path::to_path_buf).unwrap_or_else(|| root().join("target"));
     target.join("firmware")
 }
 
 /// Builds both firmware binaries and returns the directory holding them.
 fn build_firmware() -> PathBuf {
-    let dir = common::root().join("firmware/qemu-m4");
+    let dir = root().join("firmware/qemu-m4");
     let target_dir = firmware_target_dir();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let t0 = Instant::now();
