@@ -7,11 +7,12 @@ use crate::plot::{self, Meta};
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::{Value, json};
-use std::cmp::Ordering;
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use twip_sim::metrics::Summary;
 use twip_sim::scenario::closed_loop_kinds;
+use twip_sim::study::ranking;
 use twip_sim::{Run, Scenario, run_scenario};
 
 /// `twip compare`.
@@ -91,19 +92,6 @@ fn kinds(spec: &str) -> Result<Vec<&'static str>, BadInput> {
         return Err(BadInput("--controllers: name at least one controller kind (or `all`)".into()));
     }
     Ok(out)
-}
-
-/// The rank order of two summaries (see [`AFTER_HELP`]): `Less` is better.
-#[must_use]
-pub fn rank_order(a: &Summary, b: &Summary) -> Ordering {
-    let key = |s: &Summary| match (s.fall_time, s.settling_time) {
-        // Fallen: last; the later the fall, the better.
-        (Some(t), _) => (2, -t, 0.0),
-        (None, Some(t)) => (0, t, s.control_energy),
-        (None, None) => (1, s.final_position_error, s.control_energy),
-    };
-    let (ka, kb) = (key(a), key(b));
-    ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(ka.2.total_cmp(&kb.2))
 }
 
 /// One row of comparison.json: `rank`, `controller`, then the metrics under summary.json's names.
@@ -239,8 +227,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .try_for_each(|h| h.join().map_err(|_| anyhow::anyhow!("writing a run directory panicked"))?)
     })?;
 
-    let mut order: Vec<usize> = (0..runs.len()).collect();
-    order.sort_by(|&i, &j| rank_order(&runs[i].summary, &runs[j].summary));
+    let order = ranking(runs.iter().map(|r| &r.summary));
     let ranked: Vec<&Summary> = order.iter().map(|&i| &runs[i].summary).collect();
     let rows: Vec<Value> = ranked.iter().enumerate().map(|(i, s)| row_json(i + 1, s)).collect();
     let mut text = serde_json::to_string_pretty(&rows)?;

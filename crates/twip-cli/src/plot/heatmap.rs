@@ -49,6 +49,7 @@ pub struct Heatmap {
     pub guides_y: Vec<f64>,
 }
 
+#[cfg(test)]
 impl Heatmap {
     /// About `k` round contour levels strictly inside the range of the finite values.
     #[must_use]

@@ -13,10 +13,6 @@
 //! - [`heatmap()`]: a continuous or categorical grid over two axes, with contour and guide lines;
 //! - [`histogram`] and [`ecdf`]: distributions of a sample (Monte Carlo sweeps).
 
-// The overlay, categorical maps, histograms and ECDFs are the API for `twip compare` and the
-// sweep commands, which do not exist yet; the unit tests exercise them meanwhile.
-#![cfg_attr(not(test), allow(dead_code, unused_imports))]
-
 mod draw;
 mod font;
 mod gif;
@@ -94,6 +90,7 @@ enum Kind {
 
 impl Figure {
     /// Width and height in pixels.
+    #[cfg(test)]
     #[must_use]
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)

@@ -27,6 +27,7 @@
 //! A grid over the initial tilt and tilt rate, for one or several controller kinds; each cell is
 //! one run, classified as recovered or not (the definition is in [`roa`]).
 
+pub mod compare;
 pub mod csv;
 pub mod dist;
 pub mod merge;
@@ -34,6 +35,7 @@ pub mod roa;
 pub mod stats;
 pub mod sweep;
 
+pub use compare::{rank_order, ranking};
 pub use dist::{Dist, VarySpec};
 pub use merge::{MergeError, ShardData, merge_shards};
 pub use roa::{Axis, Outcome, Roa, RoaCell, RoaError, RoaSpec, RoaSummary};
