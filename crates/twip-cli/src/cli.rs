@@ -58,6 +58,11 @@ pub enum Command {
     /// Example: twip compare scenarios/compare-rest.toml --controllers all --out out/compare-rest
     #[command(after_long_help = crate::commands::compare::AFTER_HELP)]
     Compare(crate::commands::compare::CompareArgs),
+    /// The controller kinds a scenario may name, or one kind's keys with their defaults.
+    ///
+    /// Example: twip controllers pid
+    #[command(after_long_help = crate::commands::controllers::AFTER_HELP)]
+    Controllers(crate::commands::controllers::ControllersArgs),
     /// LQR design on the controller's belief: prints K, P, the closed-loop eigenvalues.
     ///
     /// Example: twip lqr --q 10,10,1,0.1 --r 10 --json

@@ -3,6 +3,7 @@
 
 mod animate;
 pub mod compare;
+pub mod controllers;
 mod figures;
 mod fuzzy;
 mod linearize;
@@ -36,6 +37,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Report(a)) => report::run(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Lqr(a)) => lqr::run(a),
+        Some(Command::Controllers(a)) => controllers::run(a),
     }
 }
 

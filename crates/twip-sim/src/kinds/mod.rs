@@ -389,3 +389,148 @@ pub(crate) fn validate(
     let cx = KindCx { ctx, kind: entry.name, actuation, control_period };
     (entry.validate)(&cx, table)
 }
+
+/// The registry keeps `docs/CONTROLLERS.md` ("Adding a controller") honest: every kind runs the
+/// paper's task, is listed where it should be, describes itself, and documents every key its
+/// table accepts with the default it really has.
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// The fig4 task for `kind` (its own defaults), shortened, with `extra` overrides.
+    fn fig4(kind: &str, extra: &[String]) -> Result<Scenario, ScenarioError> {
+        let mut set = vec!["simulation.duration=3".to_string()];
+        set.extend_from_slice(extra);
+        Scenario::default_for_kind(&set, kind)
+    }
+
+    #[test]
+    fn every_registered_kind_runs_the_papers_task_and_describes_itself() {
+        let reg = Registry::builtin();
+        for e in reg.entries() {
+            let sc = fig4(e.name, &[]).unwrap_or_else(|err| panic!("{}: {err}", e.name));
+            assert_eq!(sc.controller.kind(), e.name);
+            let run = crate::run_scenario(&sc, false).unwrap_or_else(|err| panic!("{}: {err}", e.name));
+            if e.closed_loop && e.name != "robust" {
+                assert!(!run.summary.fell, "{} fell on the paper's task", e.name);
+            }
+            assert_eq!(reg.closed_loop_kinds().contains(&e.name), e.closed_loop, "{}", e.name);
+            assert!(!e.summary.is_empty() && e.keys().next().is_some(), "{}: summary and keys", e.name);
+            let subtitle = sc.controller.subtitle();
+            assert!(subtitle.contains(e.name), "{}: subtitle `{subtitle}` does not name the kind", e.name);
+        }
+    }
+
+    #[test]
+    fn every_documented_default_is_the_real_one() {
+        for e in Registry::builtin().entries() {
+            let plain = fig4(e.name, &[]).unwrap().controller;
+            for k in e.keys().filter(|k| !k.key.contains('*')) {
+                // A default written as a TOML value sets the key to what leaving it out gives.
+                let Ok(value) = format!("v = {}", k.default).parse::<toml::Table>() else { continue };
+                let set = format!("controller.{}={}", k.key, value["v"]);
+                let sc =
+                    fig4(e.name, &[set.clone()]).unwrap_or_else(|err| panic!("{}: {set}: {err}", e.name));
+                assert_eq!(sc.controller, plain, "{}: {set} is not the default", e.name);
+                if k.numeric {
+                    let v = value["v"].as_float().or_else(|| value["v"].as_integer().map(|i| i as f64));
+                    assert_eq!(plain.value(k.key), v, "{}: value of `{}`", e.name, k.key);
+                }
+            }
+            if e.keys().any(|k| k.key == "nominal.*") {
+                assert_eq!(plain.value("nominal.body_mass"), Some(0.6), "{}: belief", e.name);
+            }
+        }
+    }
+
+    #[test]
+    fn every_key_a_kind_accepts_is_documented() {
+        for e in Registry::builtin().entries() {
+            let err = fig4(e.name, &["controller.no_such_key=1".into()]).unwrap_err().to_string();
+            let expected = err.split("expected ").nth(1).unwrap_or_else(|| panic!("{}: {err}", e.name));
+            // serde lists the accepted fields in backticks: `a`, `b` or `c`.
+            let fields: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+            assert!(!fields.is_empty(), "{}: {err}", e.name);
+            for f in fields {
+                let documented = e.keys().any(|k| k.key == f || k.key.starts_with(&format!("{f}.")));
+                if !documented {
+                    // A key the spec shares with a sibling kind must be refused, with a reason.
+                    let refused =
+                        |v: &str| fig4(e.name, &[format!("controller.{f}={v}")]).unwrap_err().to_string();
+                    let err = Some(refused("1"))
+                        .filter(|m| !m.contains("invalid type"))
+                        .unwrap_or_else(|| refused("{}"));
+                    assert!(err.contains(&format!("`controller.{f}`")), "{}: `{f}`: {err}", e.name);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_controllers_page_lists_every_kind() {
+        let page = include_str!("../../../../docs/CONTROLLERS.md");
+        for e in Registry::builtin().entries() {
+            assert!(
+                page.contains(&format!("| `{}` |", e.name)),
+                "docs/CONTROLLERS.md has no row for `{}`",
+                e.name
+            );
+        }
+    }
+
+    #[test]
+    fn a_kind_from_outside_is_one_registry_entry() {
+        #[derive(Debug)]
+        struct Hold;
+        impl Controller<f64> for Hold {
+            fn control(&mut self, _t: f64, _dt: f64, s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
+                -(2.0 * s.theta + 0.2 * s.theta_dot)
+            }
+            fn reset(&mut self) {}
+        }
+        #[derive(Debug)]
+        struct HoldKind;
+        impl custom::CustomKind for HoldKind {
+            fn kind(&self) -> &'static str {
+                "hold_upright"
+            }
+            fn build(&self) -> Result<Box<dyn custom::DynController>, ParamError> {
+                Ok(Box::new(Hold))
+            }
+            fn subtitle(&self) -> String {
+                "hold_upright: τ = -2 θ - 0.2 θ'".into()
+            }
+            fn value(&self, _key: &str) -> Option<f64> {
+                None
+            }
+            fn nominal(&self) -> Option<&Params<f64>> {
+                None
+            }
+        }
+        fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
+            #[derive(Deserialize)]
+            #[serde(deny_unknown_fields)]
+            struct Spec {}
+            let _: Spec = cx.spec(table)?;
+            Ok(ControllerConfig::Custom(custom::CustomSettings::new(HoldKind)))
+        }
+        static HOLD: KindEntry = KindEntry {
+            name: "hold_upright",
+            summary: "a PD on the tilt (test fixture)",
+            key_groups: &[],
+            closed_loop: true,
+            fully_actuated: false,
+            validate,
+        };
+        let reg = Registry::builtin().with(&HOLD);
+        assert!(reg.closed_loop_kinds().contains(&"hold_upright"));
+        let text = format!("{}\n[controller]\nkind = \"hold_upright\"\n", "[simulation]\nduration = 2");
+        let sc = Scenario::from_toml_str_in(&reg, &text, "fixture.toml", &[]).unwrap();
+        assert_eq!(sc.controller.subtitle(), "hold_upright: τ = -2 θ - 0.2 θ'");
+        let run = crate::run_scenario(&sc, true).unwrap();
+        assert!(!run.summary.fell);
+        // The built-in registry does not know it.
+        assert!(Scenario::from_toml_str(&text, "fixture.toml", &[]).is_err());
+    }
+}

@@ -24,7 +24,7 @@ const KEYS: [KeyDoc; 12] = [
     ),
     key("tau_max", "none", "torque limit of the output [N·m]", false),
     key("anti_windup", "\"clamping\"", "\"clamping\" or \"back_calculation\"", false),
-    key("tracking_time", "0.05", "back-calculation tracking time [s]", false),
+    key("tracking_time", "0.05 (with back_calculation)", "back-calculation tracking time [s]", false),
     key("position_kp", "0.5", "position loop gain [rad/m]", true),
     key("position_kd", "0.2", "velocity gain of the position loop [rad·s/m]", true),
     key("theta_max", "0.3", "largest tilt reference [rad], in (0, π/2)", true),

@@ -28,11 +28,16 @@ const KEYS: [KeyDoc; 12] = [
         false,
     ),
     key("slotine_li", "none", "Slotine–Li gains Γ = diag(..) of the four parameters", false),
-    key("adapt.enabled", "false", "adapt the bound ρ̂ (off unless the table is given)", false),
-    key("adapt.gamma", "1", "adaptation gain γ", true),
-    key("adapt.leak", "0.1", "leakage [1/s]", true),
-    key("adapt.rho0", "rho", "initial and resting bound", true),
-    key("adapt.rho_max", "max(rho, 1)", "cap on the bound", true),
+    key(
+        "adapt.enabled",
+        "false",
+        "adapt the bound ρ̂ (on when the table is given; its other keys as the cascade's)",
+        false,
+    ),
+    key("adapt.gamma", "1 (when on)", "adaptation gain γ", false),
+    key("adapt.leak", "0.1 (when on)", "leakage [1/s]", false),
+    key("adapt.rho0", "rho", "initial and resting bound", false),
+    key("adapt.rho_max", "max(rho, 1)", "cap on the bound", false),
     key("nominal.*", "the paper's robot", "the controller's belief of the plant", true),
 ];
 
