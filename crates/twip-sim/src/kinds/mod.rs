@@ -430,8 +430,8 @@ mod tests {
                 // A default written as a TOML value sets the key to what leaving it out gives.
                 let Ok(value) = format!("v = {}", k.default).parse::<toml::Table>() else { continue };
                 let set = format!("controller.{}={}", k.key, value["v"]);
-                let sc =
-                    fig4(e.name, &[set.clone()]).unwrap_or_else(|err| panic!("{}: {set}: {err}", e.name));
+                let sc = fig4(e.name, std::slice::from_ref(&set))
+                    .unwrap_or_else(|err| panic!("{}: {set}: {err}", e.name));
                 assert_eq!(sc.controller, plain, "{}: {set} is not the default", e.name);
                 if k.numeric {
                     let v = value["v"].as_float().or_else(|| value["v"].as_integer().map(|i| i as f64));
