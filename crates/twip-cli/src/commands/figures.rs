@@ -13,10 +13,14 @@ use twip_sim::{Run, Scenario};
 #[must_use]
 pub fn subtitle(sc: &Scenario) -> String {
     let mut parts = vec![sc.controller.subtitle()];
-    let p = &sc.params;
+    let (p, n) = (&sc.params, twip_sim::kinds::display_number);
     parts.push(format!(
         "plant Mp = {} kg, Jp = {} kg·m², Mw = {} kg, l = {} m, r = {} m",
-        p.body_mass, p.body_inertia, p.wheel_mass, p.com_distance, p.wheel_radius
+        n(p.body_mass),
+        n(p.body_inertia),
+        n(p.wheel_mass),
+        n(p.com_distance),
+        n(p.wheel_radius)
     ));
     if !sc.overrides.is_empty() {
         parts.push(format!("--set {}", sc.overrides.join(" --set ")));

@@ -23,9 +23,26 @@ pub(crate) fn quoted(items: &[&str]) -> String {
     items.iter().map(|s| format!("\"{s}\"")).collect::<Vec<_>>().join(", ")
 }
 
-/// A number in its shortest exact form, for subtitles (`20`, `0.3`).
+/// A number for display: its shortest exact form when that is short (`20`, `0.3`, `3.42e-5`),
+/// else rounded to 4 significant digits (`1.5714285714285714` shows as `1.571`).
+///
+/// ```
+/// use twip_sim::kinds::display_number as n;
+/// assert_eq!((n(20.0), n(0.3), n(1.5714285714285714), n(0.0134)), ("20".into(), "0.3".into(), "1.571".into(), "0.0134".into()));
+/// ```
+#[must_use]
+pub fn display_number(v: f64) -> String {
+    let exact = format!("{v}");
+    if exact.len() <= 7 || !v.is_finite() {
+        return exact;
+    }
+    let rounded: f64 = format!("{v:.3e}").parse().unwrap_or(v);
+    format!("{rounded}")
+}
+
+/// [`display_number`], short.
 pub(crate) fn n(v: f64) -> String {
-    format!("{v}")
+    display_number(v)
 }
 
 /// The fuzzy table's scale factors, for subtitles.

@@ -34,7 +34,7 @@ mod state_feedback;
 mod takagi_sugeno;
 
 pub use cascade::CascadeSettings;
-pub use common::{FuzzySpec, GainSpec};
+pub use common::{FuzzySpec, GainSpec, display_number};
 pub use feedback_linearization::FeedbackLinearizationSettings;
 pub use fuzzy::FuzzySettings;
 pub use open_loop::{OpenLoop, OpenLoopSettings, TorqueSpec};
