@@ -21,11 +21,13 @@ use twip_core::control::lqr::{StateFeedback, StateFeedbackConfig};
 use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
 use twip_core::control::pid::{CascadePid, PidConfig};
 use twip_core::control::spong::{AdaptiveBound, RobustGains};
-use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoConfig, local_model};
-use twip_core::design::lqr;
+use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoDesign};
+use twip_core::design::LqrWeights;
 use twip_core::fuzzy::FuzzyBalance;
 use twip_core::integrate::rk4_step;
-use twip_core::{Controller, Model, Params, Real, Reference, Setpoint, State, linearize};
+use twip_core::{
+    Controller, Linearization, Model, Params, Real, Reference, Setpoint, State, Telemetry, linearize,
+};
 
 /// Number of pre-generated inputs (a power of two: the index wraps with a mask).
 const INPUTS: usize = 1024;
@@ -50,7 +52,7 @@ fn inputs<T: Real>() -> Vec<(State<T>, Setpoint<T>)> {
 }
 
 /// Benchmarks `c.control` over the inputs; with `readout`, also `c.signals` into a row.
-fn step<T: Real, C: Controller<T>>(
+fn step<T: Real, C: Controller<T> + Telemetry<T>>(
     group: &mut BenchmarkGroup<'_, WallTime>,
     name: &str,
     mut c: C,
@@ -61,12 +63,10 @@ fn step<T: Real, C: Controller<T>>(
     let mut row = [T::zero(); 32];
     group.bench_function(name, |b| {
         let mut k = 0;
-        let mut t = T::zero();
         b.iter(|| {
             k = (k + 1) & (INPUTS - 1);
-            t = t + dt;
             let (s, sp) = black_box(&xs[k]);
-            let tau = c.control(t, dt, s, sp);
+            let tau = c.control(dt, s, sp);
             if readout {
                 c.signals(&mut row);
                 black_box(&row);
@@ -76,17 +76,16 @@ fn step<T: Real, C: Controller<T>>(
     });
 }
 
-/// An LQR gain for `(a, b)` with the weights of the design module's example.
-fn gain(a: &[[f64; 4]; 4], b: &[f64; 4]) -> [f64; 4] {
-    let q = [[10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]];
-    lqr(a, b, &q, 10.0).expect("the paper's robot is stabilizable").k
+/// An LQR gain for `lin` with the default weights.
+fn gain(lin: &Linearization<f64>) -> [f64; 4] {
+    LqrWeights::default().lqr(lin).expect("the paper's robot is stabilizable").k
 }
 
 fn control(c: &mut Criterion) {
     let paper = Params::<f64>::paper();
     let model = Model::try_new(paper).expect("paper parameters are valid");
     let lin = linearize(&model);
-    let k_lqr = gain(&lin.a, &lin.b);
+    let k_lqr = gain(&lin);
     let mut g = c.benchmark_group("control_step");
 
     let cascade = CascadeConfig::paper(20.0, 20.0);
@@ -127,14 +126,9 @@ fn control(c: &mut Criterion) {
     );
     step::<f64, _>(&mut g, "f64/CascadePid", CascadePid::try_new(PidConfig::paper()).unwrap(), false);
     step::<f64, _>(&mut g, "f64/PdFuzzy", PdFuzzy::try_new(PdFuzzyConfig::paper()).unwrap(), false);
-    let theta_m = 0.3;
-    let local = |th: f64| {
-        let l = local_model(&model, th);
-        gain(&l.a, &l.b)
-    };
     for (name, membership) in [("Triangular", Membership::Triangular), ("Gaussian", Membership::Gaussian)] {
-        let config =
-            TakagiSugenoConfig { theta_m, gains: [local(-theta_m), local(0.0), local(theta_m)], membership };
+        let design = TakagiSugenoDesign { membership, ..TakagiSugenoDesign::default() };
+        let config = design.config(&model).expect("the local models are stabilizable");
         step::<f64, _>(
             &mut g,
             &format!("f64/TakagiSugeno({name})"),
@@ -154,7 +148,7 @@ fn control(c: &mut Criterion) {
             b.iter(|| {
                 let t = f64::from(k) * dt;
                 let sp = reference.at(t);
-                let tau = c.control(t, dt, &s, &sp);
+                let tau = c.control(dt, &s, &sp);
                 let sys = |_t: f64, x: &State<f64>| model.derivative(x, tau);
                 s = rk4_step(&sys, t, black_box(&s), dt);
                 k += 1;
@@ -167,8 +161,7 @@ fn control(c: &mut Criterion) {
         });
     }
     let pfl = pfl_model(&model);
-    let fl = FeedbackLinearization::try_new(FeedbackLinearizationConfig { k: gain(&pfl.a, &pfl.b) }, paper)
-        .unwrap();
+    let fl = FeedbackLinearization::try_new(FeedbackLinearizationConfig { k: gain(&pfl) }, paper).unwrap();
     step::<f64, _>(&mut g, "f64/FeedbackLinearization", fl, false);
     g.finish();
 }

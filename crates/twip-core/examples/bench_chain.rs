@@ -76,7 +76,7 @@ fn main() {
             c.reset();
             for k in 0..20_000u32 {
                 let t = f64::from(k) * dt;
-                let tau = c.control(t, dt, &s, &reference.at(t));
+                let tau = c.control(dt, &s, &reference.at(t));
                 s = rk4_step(&|_t: f64, x: &State<f64>| model.derivative(x, tau), t, black_box(&s), dt);
             }
             black_box(s);
@@ -88,7 +88,7 @@ fn main() {
             c.reset();
             for k in 0..20_000u32 {
                 let t = f64::from(k) * dt;
-                let tau = c.control(t, dt, &s, &reference.at(t));
+                let tau = c.control(dt, &s, &reference.at(t));
                 s.theta_dot = 0.999 * s.theta_dot + tau;
             }
             black_box(s);

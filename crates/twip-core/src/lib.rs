@@ -3,7 +3,8 @@
 //! The `no_std`, allocation-free heart of twip: the two-wheeled inverted pendulum (Segway) plant of
 //! the paper "Balance control of Segway robots using adaptive-robust controller" (eqs 4.3/4.4), its
 //! Slotine–Li regressor, its linearization at the upright, fixed-size integrators, reference
-//! trajectories and the controller interface.
+//! trajectories, the controller interface and its controllers (each a validated `Copy` configuration
+//! and a separate state whose initial value is the reset).
 //!
 //! Every numeric item is generic over [`Real`], implemented for `f32` (a Cortex-M4F has only a
 //! single-precision FPU) and `f64` (the simulator).
@@ -50,8 +51,9 @@ pub mod real;
 pub mod reference;
 pub mod state;
 pub mod trig;
+pub mod validate;
 
-pub use control::{Controller, Setpoint};
+pub use control::{Controller, Setpoint, Telemetry};
 pub use error::ParamError;
 pub use integrate::{Integrator, System};
 pub use linearize::{Linearization, linearize};
@@ -60,3 +62,4 @@ pub use params::{Params, Pi};
 pub use real::Real;
 pub use reference::{Reference, ReferenceKind};
 pub use state::State;
+pub use validate::{Field, Range};

@@ -199,7 +199,10 @@ mod tests {
     fn invalid_params_rejected() {
         let mut p = Params::<f64>::paper();
         p.wheel_radius = 0.0;
-        assert_eq!(Model::try_new(p).unwrap_err(), ParamError::NonPositive("wheel_radius"));
+        assert_eq!(
+            Model::try_new(p).unwrap_err(),
+            ParamError::OutOfRange { field: "wheel_radius", range: crate::validate::Range::POSITIVE }
+        );
     }
 
     proptest! {

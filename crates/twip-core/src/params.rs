@@ -1,5 +1,6 @@
 //! Physical parameters of the robot and the lumped parameter vector `pi`.
 
+use crate::validate::Range;
 use crate::{ParamError, Real};
 
 /// Physical parameters of a two-wheeled inverted pendulum (paper appendix), SI units.
@@ -55,18 +56,13 @@ impl<T: Real> Params<T> {
         ]
     }
 
-    /// Checks that every field is finite and strictly positive; the error names the first bad field.
+    /// Checks that every field is finite and strictly positive ([`Range::POSITIVE`]); the error
+    /// names the first bad field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let v = self.to_array();
-        ParamError::require_positive(&[
-            (PARAM_NAMES[0], v[0]),
-            (PARAM_NAMES[1], v[1]),
-            (PARAM_NAMES[2], v[2]),
-            (PARAM_NAMES[3], v[3]),
-            (PARAM_NAMES[4], v[4]),
-            (PARAM_NAMES[5], v[5]),
-            (PARAM_NAMES[6], v[6]),
-        ])
+        for (name, v) in PARAM_NAMES.into_iter().zip(self.to_array()) {
+            Range::POSITIVE.check(name, v)?;
+        }
+        Ok(())
     }
 
     /// The lumped parameters `pi = [pi1, pi2, pi3, pi4]` of CONVENTIONS.md.
@@ -146,13 +142,14 @@ mod tests {
     fn validation_names_the_field() {
         let mut p = Params::<f64>::paper();
         p.body_mass = -1.0;
-        assert_eq!(p.validate(), Err(ParamError::NonPositive("body_mass")));
+        let positive = |field| Err(ParamError::OutOfRange { field, range: Range::POSITIVE });
+        assert_eq!(p.validate(), positive("body_mass"));
         p.body_mass = 0.6;
         p.com_distance = f64::NAN;
         assert_eq!(p.validate(), Err(ParamError::NonFinite("com_distance")));
         p.com_distance = 0.15;
         p.gravity = 0.0;
-        assert_eq!(p.validate(), Err(ParamError::NonPositive("gravity")));
+        assert_eq!(p.validate(), positive("gravity"));
         p.gravity = f64::INFINITY;
         assert_eq!(p.validate().unwrap_err().field(), "gravity");
         assert!(Params::<f32>::paper().validate().is_ok());

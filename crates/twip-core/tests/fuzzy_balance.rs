@@ -1,7 +1,7 @@
 //! The Table-1 balance controller: scaling, validation, NaN handling and the Controller impl.
 
 use twip_core::fuzzy::{Defuzzifier, FuzzyBalance, FuzzyBalanceConfig, Mamdani, SIGNAL_NAMES};
-use twip_core::{Controller, ParamError, Setpoint, State};
+use twip_core::{Controller, ParamError, Range, Setpoint, State, Telemetry};
 
 #[test]
 fn default_config_is_the_documented_one() {
@@ -15,12 +15,13 @@ fn default_config_is_the_documented_one() {
 #[test]
 fn validation_names_the_field() {
     let ok = FuzzyBalanceConfig::<f64>::default();
+    let positive = |field| ParamError::OutOfRange { field, range: Range::POSITIVE };
     let bad: [(FuzzyBalanceConfig<f64>, ParamError); 6] = [
         (FuzzyBalanceConfig { e_scale: f64::NAN, ..ok }, ParamError::NonFinite("e_scale")),
-        (FuzzyBalanceConfig { e_scale: 0.0, ..ok }, ParamError::NonPositive("e_scale")),
+        (FuzzyBalanceConfig { e_scale: 0.0, ..ok }, positive("e_scale")),
         (FuzzyBalanceConfig { de_scale: f64::INFINITY, ..ok }, ParamError::NonFinite("de_scale")),
-        (FuzzyBalanceConfig { de_scale: -2.5, ..ok }, ParamError::NonPositive("de_scale")),
-        (FuzzyBalanceConfig { u_scale: -0.0, ..ok }, ParamError::NonPositive("u_scale")),
+        (FuzzyBalanceConfig { de_scale: -2.5, ..ok }, positive("de_scale")),
+        (FuzzyBalanceConfig { u_scale: -0.0, ..ok }, positive("u_scale")),
         (FuzzyBalanceConfig { u_scale: f64::NEG_INFINITY, ..ok }, ParamError::NonFinite("u_scale")),
     ];
     for (cfg, want) in bad {
@@ -76,10 +77,10 @@ fn controller_balances_about_upright_and_reports_signals() {
     let far = Setpoint { x: 10.0, x_dot: 1.0, x_ddot: 0.5 };
     // theta = 0.375 rad (e_n 0.75), theta_dot = 0.75 rad/s (de_n 0.3); x is ignored.
     let s = State::new(3.0, 0.375, -1.0, 0.75);
-    let tau = c.control(0.0, 0.01, &s, &far);
+    let tau = c.control(0.01, &s, &far);
     assert!((tau - 47.0 / 84.0).abs() < 1e-12);
     // The position setpoint does not matter; leaning toward +x gives tau > 0 (stabilizing).
-    assert_eq!(c.control(0.01, 0.01, &s, &Setpoint::default()), tau);
+    assert_eq!(c.control(0.01, &s, &Setpoint::default()), tau);
     assert!(tau > 0.0);
     assert_eq!(c.theta_ref(), 0.0);
     assert_eq!(c.signal_names(), &SIGNAL_NAMES);

@@ -12,7 +12,7 @@ use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
 use twip_core::control::pid::{CascadePid, PidConfig};
 use twip_core::control::takagi_sugeno::{TakagiSugeno, TakagiSugenoConfig};
 use twip_core::fuzzy::{FuzzyBalance, FuzzyBalanceConfig};
-use twip_core::{Controller, ParamError, Params, Setpoint, State};
+use twip_core::{Controller, ParamError, Params, Setpoint, State, Telemetry};
 
 /// A validated controller configuration (the `[controller]` table of a scenario).
 #[derive(Clone, Debug, PartialEq)]
@@ -138,18 +138,39 @@ impl ControllerConfig {
 }
 
 /// An open-loop "controller": reports `tau(t)` at each sample (the loop evaluates the signal at
-/// every integrator stage itself).
+/// every integrator stage itself). The one controller that reads the clock, so it is driven only
+/// through [`SimController`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct OpenLoop {
     /// The torque signal.
     pub signal: TorqueSignal,
 }
 
-impl Controller<f64> for OpenLoop {
+impl Telemetry<f64> for OpenLoop {}
+
+impl SimController for OpenLoop {
     fn control(&mut self, t: f64, _dt: f64, _s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
         self.signal.at(t)
     }
     fn reset(&mut self) {}
+}
+
+/// A controller as the simulator's loop drives it: the core's [`Controller`] with the sample's
+/// time (which only [`OpenLoop`] reads), [`Telemetry`] for the trajectory's columns, and the fully
+/// actuated twin's generalized force (which only the literal law in `Mode::FullyActuated`
+/// produces). The core's controllers never see the time or the twin.
+pub trait SimController: Telemetry<f64> {
+    /// The motor torque [N·m] for the sample at time `t` \[s\], `dt` \[s\] after the previous one.
+    fn control(&mut self, t: f64, dt: f64, state: &State<f64>, setpoint: &Setpoint<f64>) -> f64;
+
+    /// Returns the controller to its initial state.
+    fn reset(&mut self);
+
+    /// For a controller of the fully actuated twin: the generalized force `[f_x, f_theta]` of the
+    /// last sample, which the plant then receives instead of the motor torque.
+    fn generalized_force(&self) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// Any controller twip can simulate.
@@ -175,10 +196,12 @@ pub enum AnyController {
     TakagiSugeno(TakagiSugeno<f64>),
 }
 
+/// `$e` with `$c` bound to the core controller inside `$self` (every kind but open loop), or
+/// `$open` with `$c` bound to the [`OpenLoop`].
 macro_rules! forward {
-    ($self:ident, $c:ident => $e:expr) => {
+    ($self:ident, $c:ident => $e:expr, open => $open:expr) => {
         match $self {
-            AnyController::OpenLoop($c) => $e,
+            AnyController::OpenLoop($c) => $open,
             AnyController::Cascade($c) => $e,
             AnyController::Robust($c) => $e,
             AnyController::Fuzzy($c) => $e,
@@ -189,16 +212,12 @@ macro_rules! forward {
             AnyController::TakagiSugeno($c) => $e,
         }
     };
+    ($self:ident, $c:ident => $e:expr) => {
+        forward!($self, $c => $e, open => $e)
+    };
 }
 
-impl Controller<f64> for AnyController {
-    #[inline]
-    fn control(&mut self, t: f64, dt: f64, s: &State<f64>, sp: &Setpoint<f64>) -> f64 {
-        forward!(self, c => c.control(t, dt, s, sp))
-    }
-    fn reset(&mut self) {
-        forward!(self, c => c.reset())
-    }
+impl Telemetry<f64> for AnyController {
     fn theta_ref(&self) -> f64 {
         forward!(self, c => c.theta_ref())
     }
@@ -208,7 +227,20 @@ impl Controller<f64> for AnyController {
     fn signals(&self, out: &mut [f64]) {
         forward!(self, c => c.signals(out))
     }
+}
+
+impl SimController for AnyController {
+    #[inline]
+    fn control(&mut self, t: f64, dt: f64, s: &State<f64>, sp: &Setpoint<f64>) -> f64 {
+        forward!(self, c => Controller::control(c, dt, s, sp), open => SimController::control(c, t, dt, s, sp))
+    }
+    fn reset(&mut self) {
+        forward!(self, c => Controller::reset(c), open => SimController::reset(c))
+    }
     fn generalized_force(&self) -> Option<[f64; 2]> {
-        forward!(self, c => c.generalized_force())
+        match self {
+            Self::Robust(c) => c.generalized_force(),
+            _ => None,
+        }
     }
 }

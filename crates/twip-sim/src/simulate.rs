@@ -1,6 +1,7 @@
 //! The sampled-data loop: a controller sampled every `control_period`, its command held
 //! (zero-order hold) across integrator steps of size `dt`, like firmware on a real robot.
 
+use crate::controllers::SimController;
 use crate::effects::sensors::SensorState;
 use crate::effects::{Actuator, Event, NoiseSource, generator};
 use crate::lyapunov::{self, LyapunovMonitor};
@@ -11,7 +12,7 @@ use crate::signal::TorqueSignal;
 use crate::trajectory::Trajectory;
 use twip_core::integrate::{Dopri5Config, StepError, dopri5_advance, euler_step, rk4_step, rk4_step_pair};
 use twip_core::lanes::{Arith, F64x2, ModelX2};
-use twip_core::{Controller, Integrator, Model, Reference, Setpoint, State};
+use twip_core::{Integrator, Model, Reference, Setpoint, State};
 
 /// Timing and termination settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -133,7 +134,7 @@ pub const BASE_COLUMNS: [&str; 8] = ["t", "x", "theta", "x_dot", "theta_dot", "t
 /// advances the plant (applying any parameter event at the first step starting at or after its
 /// time). The `tau` column is the command actually held (after delay and limits); `tau_cmd` is the
 /// controller's own output when they differ.
-pub fn simulate<C: Controller<f64>>(
+pub fn simulate<C: SimController>(
     setup: Setup<'_>,
     controller: &mut C,
     record: bool,
@@ -149,7 +150,7 @@ pub fn simulate<C: Controller<f64>>(
 /// advance B. Each result is exactly what [`simulate`] returns for that run alone; the point is
 /// speed. One run's sample is a chain of dependent floating-point work, so a core left with one
 /// chain waits on latencies; two interleaved chains fill those waits (`docs/PERFORMANCE.md`).
-pub fn simulate_pair<C: Controller<f64>>(
+pub fn simulate_pair<C: SimController>(
     (setup_a, controller_a): (Setup<'_>, &mut C),
     (setup_b, controller_b): (Setup<'_>, &mut C),
 ) -> (Result<Run, SimError>, Result<Run, SimError>) {
@@ -267,7 +268,7 @@ struct Stepper<'a, 'c, C> {
     ideal_sensors: bool,
 }
 
-impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
+impl<'a, 'c, C: SimController> Stepper<'a, 'c, C> {
     fn new(setup: Setup<'a>, controller: &'c mut C, record: bool) -> Self {
         let cfg = setup.config;
         let names = controller.signal_names();

@@ -106,7 +106,7 @@ fn literal_projection_has_an_unstable_real_pole() {
         let f = |s: [f64; 4]| {
             let mut c = RobustController::try_new(cfg, Params::paper(), FuzzyBalance::paper()).unwrap();
             let st = State::from_array(s);
-            let tau = c.control(0.0, 1e-3, &st, &Setpoint::default());
+            let tau = c.control(1e-3, &st, &Setpoint::default());
             model.derivative(&st, tau).to_array()
         };
         let h = 1e-7;

@@ -8,7 +8,7 @@
 use allocation_counter::measure;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
 use twip_core::integrate::rk4_step;
-use twip_core::{Controller, Model, Params, Reference, State};
+use twip_core::{Controller, Model, Params, Reference, State, Telemetry};
 use twip_sim::{Scenario, run_scenario};
 
 #[test]
@@ -22,7 +22,7 @@ fn the_cascade_and_rk4_loop_never_allocate() {
     let info = measure(|| {
         for k in 0..20_000u32 {
             let t = f64::from(k) * 1e-3;
-            let tau = c.control(t, 1e-3, &s, &reference.at(t));
+            let tau = c.control(1e-3, &s, &reference.at(t));
             c.signals(&mut signals);
             s = rk4_step(&|_t: f64, x: &State<f64>| model.derivative(x, tau), t, &s, 1e-3);
         }

@@ -35,16 +35,14 @@ use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, hprintln};
 use panic_semihosting as _;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
-use twip_core::control::feedback_linearization::{
-    FeedbackLinearization, FeedbackLinearizationConfig, pfl_model,
-};
+use twip_core::control::feedback_linearization::{FeedbackLinearization, FeedbackLinearizationConfig};
 use twip_core::control::literal::{Mode, RobustConfig, RobustController};
 use twip_core::control::lqr::{StateFeedback, StateFeedbackConfig};
 use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
 use twip_core::control::pid::{CascadePid, PidConfig};
 use twip_core::control::spong::RobustGains;
-use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoConfig, local_model};
-use twip_core::design::{DesignError, lqr};
+use twip_core::control::takagi_sugeno::{TakagiSugeno, TakagiSugenoDesign};
+use twip_core::design::{DEFAULT_POLES, DesignError, LqrWeights};
 use twip_core::fuzzy::FuzzyBalance;
 use twip_core::integrate::rk4_step;
 use twip_core::{Controller, Model, ParamError, Params, Real, Reference, Setpoint, State, linearize};
@@ -136,23 +134,17 @@ impl Samples {
 }
 
 /// Instructions of one `control` call on a copy of `c` (the copy itself is subtracted).
-fn control_cost<C: Controller<f32> + Clone>(
-    ic: &Counter,
-    c: &C,
-    t: f32,
-    s: &State<f32>,
-    sp: &Setpoint<f32>,
-) -> u32 {
+fn control_cost<C: Controller<f32> + Clone>(ic: &Counter, c: &C, s: &State<f32>, sp: &Setpoint<f32>) -> u32 {
     ic.instructions(
         || {
             let mut w = c.clone();
             let w = black_box(&mut w);
-            black_box(w.control(black_box(t), black_box(DT), black_box(s), black_box(sp)));
+            black_box(w.control(black_box(DT), black_box(s), black_box(sp)));
         },
         || {
             let mut w = c.clone();
             black_box(&mut w);
-            black_box((black_box(t), black_box(DT), black_box(s), black_box(sp)));
+            black_box((black_box(DT), black_box(s), black_box(sp)));
         },
     )
 }
@@ -194,25 +186,17 @@ fn min<T: Real>(x: T) -> T {
 
 /// One `control` call, out of line so that its frame lies below the caller's (stack painting).
 #[inline(never)]
-fn call_control<C: Controller<f32>>(c: &mut C, t: f32, s: &State<f32>, sp: &Setpoint<f32>) -> f32 {
-    c.control(t, DT, s, sp)
+fn call_control<C: Controller<f32>>(c: &mut C, s: &State<f32>, sp: &Setpoint<f32>) -> f32 {
+    c.control(DT, s, sp)
 }
 
 /// Peak stack bytes of one `control` call on a copy of `c`.
-fn control_stack<C: Controller<f32> + Clone>(c: &C, t: f32, s: &State<f32>, sp: &Setpoint<f32>) -> u32 {
+fn control_stack<C: Controller<f32> + Clone>(c: &C, s: &State<f32>, sp: &Setpoint<f32>) -> u32 {
     let mut w = c.clone();
     icount::stack_bytes(|| {
-        black_box(call_control(&mut w, t, s, sp));
+        black_box(call_control(&mut w, s, sp));
     })
     .unwrap_or(u32::MAX)
-}
-
-/// The LQR gain of `kind = "lqr"`'s default weights (`Q = diag(10, 10, 1, 0.1)`, `r = 10`) for
-/// `(a, b)`, designed once at start-up in `f64` (software floating point here; any stabilizing
-/// gain costs the same per step).
-fn lqr_gain(what: &'static str, a: &[[f64; 4]; 4], b: &[f64; 4]) -> Result<[f32; 4], Failure> {
-    let q = [[10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]];
-    lqr(a, b, &q, 10.0).map(|d| d.k.map(|v| v as f32)).map_err(|e| Failure::Design(what, e))
 }
 
 #[entry]
@@ -246,28 +230,22 @@ fn run() -> Result<(), Failure> {
     let mut projection = robust(Mode::Projection)?;
     let mut plus_fuzzy = robust(Mode::PlusFuzzy)?;
     let mut fuzzy = FuzzyBalance::<f32>::paper();
-    // The baselines of docs/CONTROLLERS.md, gains designed on the nominal model.
+    // The baselines of docs/CONTROLLERS.md with the core's design defaults (those of their
+    // scenario kinds), designed once at start-up in f64 on the nominal model (software floating
+    // point here; any stabilizing gain costs the same per step).
     let design = Model::try_new(Params::<f64>::paper()).map_err(|e| Failure::Config("design model", e))?;
-    let lin = linearize(&design);
-    let mut lqr_c = StateFeedback::try_new(StateFeedbackConfig { k: lqr_gain("lqr", &lin.a, &lin.b)? })
+    let lqr_design = LqrWeights::default().lqr(&linearize(&design)).map_err(|e| Failure::Design("lqr", e))?;
+    let mut lqr_c = StateFeedback::try_new(StateFeedbackConfig::from_f64(lqr_design.k))
         .map_err(|e| Failure::Config("lqr", e))?;
     let mut pid = CascadePid::try_new(PidConfig::<f32>::paper()).map_err(|e| Failure::Config("pid", e))?;
     let mut pd_fuzzy =
         PdFuzzy::try_new(PdFuzzyConfig::<f32>::paper()).map_err(|e| Failure::Config("pd_fuzzy", e))?;
-    let pfl = pfl_model(&design);
-    let fl_config = FeedbackLinearizationConfig { k: lqr_gain("feedback_linearization", &pfl.a, &pfl.b)? };
+    let fl_config = FeedbackLinearizationConfig::place(&design, DEFAULT_POLES)
+        .map_err(|e| Failure::Design("feedback_linearization", e))?;
     let mut fl = FeedbackLinearization::try_new(fl_config, nominal)
         .map_err(|e| Failure::Config("feedback_linearization", e))?;
-    let theta_m = 0.3;
-    let local = |th: f64| {
-        let l = local_model(&design, th);
-        lqr_gain("takagi_sugeno", &l.a, &l.b)
-    };
-    let ts_config = TakagiSugenoConfig {
-        theta_m: theta_m as f32,
-        gains: [local(-theta_m)?, local(0.0)?, local(theta_m)?],
-        membership: Membership::Triangular,
-    };
+    let ts_config =
+        TakagiSugenoDesign::default().config(&design).map_err(|e| Failure::Design("takagi_sugeno", e))?;
     let mut ts = TakagiSugeno::try_new(ts_config).map_err(|e| Failure::Config("takagi_sugeno", e))?;
     let plant = Model::try_new(Params::<f32>::paper()).map_err(|e| Failure::Config("plant", e))?;
     let reference = Reference::<f32>::paper();
@@ -297,15 +275,15 @@ fn run() -> Result<(), Failure> {
         let sp = reference.at(t);
         let measure = k % MEASURE_EVERY == 0 && k < STEPS;
         if measure {
-            n_cascade.push(control_cost(&ic, &cascade, t, &s, &sp));
-            n_projection.push(control_cost(&ic, &projection, t, &s, &sp));
-            n_plus_fuzzy.push(control_cost(&ic, &plus_fuzzy, t, &s, &sp));
-            n_fuzzy.push(control_cost(&ic, &fuzzy, t, &s, &sp));
-            n_lqr.push(control_cost(&ic, &lqr_c, t, &s, &sp));
-            n_pid.push(control_cost(&ic, &pid, t, &s, &sp));
-            n_pd_fuzzy.push(control_cost(&ic, &pd_fuzzy, t, &s, &sp));
-            n_fl.push(control_cost(&ic, &fl, t, &s, &sp));
-            n_ts.push(control_cost(&ic, &ts, t, &s, &sp));
+            n_cascade.push(control_cost(&ic, &cascade, &s, &sp));
+            n_projection.push(control_cost(&ic, &projection, &s, &sp));
+            n_plus_fuzzy.push(control_cost(&ic, &plus_fuzzy, &s, &sp));
+            n_fuzzy.push(control_cost(&ic, &fuzzy, &s, &sp));
+            n_lqr.push(control_cost(&ic, &lqr_c, &s, &sp));
+            n_pid.push(control_cost(&ic, &pid, &s, &sp));
+            n_pd_fuzzy.push(control_cost(&ic, &pd_fuzzy, &s, &sp));
+            n_fl.push(control_cost(&ic, &fl, &s, &sp));
+            n_ts.push(control_cost(&ic, &ts, &s, &sp));
             n_reference.push(ic.instructions(
                 || {
                     black_box(reference.at(black_box(t)));
@@ -322,27 +300,27 @@ fn run() -> Result<(), Failure> {
         }
         if k == STACK_SAMPLE {
             stack = [
-                control_stack(&cascade, t, &s, &sp),
-                control_stack(&projection, t, &s, &sp),
-                control_stack(&plus_fuzzy, t, &s, &sp),
-                control_stack(&fuzzy, t, &s, &sp),
-                control_stack(&lqr_c, t, &s, &sp),
-                control_stack(&pid, t, &s, &sp),
-                control_stack(&pd_fuzzy, t, &s, &sp),
-                control_stack(&fl, t, &s, &sp),
-                control_stack(&ts, t, &s, &sp),
+                control_stack(&cascade, &s, &sp),
+                control_stack(&projection, &s, &sp),
+                control_stack(&plus_fuzzy, &s, &sp),
+                control_stack(&fuzzy, &s, &sp),
+                control_stack(&lqr_c, &s, &sp),
+                control_stack(&pid, &s, &sp),
+                control_stack(&pd_fuzzy, &s, &sp),
+                control_stack(&fl, &s, &sp),
+                control_stack(&ts, &s, &sp),
             ];
         }
-        let tau = cascade.control(t, DT, &s, &sp);
+        let tau = cascade.control(DT, &s, &sp);
         // The shadows: same measurements, torques discarded.
-        black_box(projection.control(t, DT, &s, &sp));
-        black_box(plus_fuzzy.control(t, DT, &s, &sp));
-        black_box(fuzzy.control(t, DT, &s, &sp));
-        black_box(lqr_c.control(t, DT, &s, &sp));
-        black_box(pid.control(t, DT, &s, &sp));
-        black_box(pd_fuzzy.control(t, DT, &s, &sp));
-        black_box(fl.control(t, DT, &s, &sp));
-        black_box(ts.control(t, DT, &s, &sp));
+        black_box(projection.control(DT, &s, &sp));
+        black_box(plus_fuzzy.control(DT, &s, &sp));
+        black_box(fuzzy.control(DT, &s, &sp));
+        black_box(lqr_c.control(DT, &s, &sp));
+        black_box(pid.control(DT, &s, &sp));
+        black_box(pd_fuzzy.control(DT, &s, &sp));
+        black_box(fl.control(DT, &s, &sp));
+        black_box(ts.control(DT, &s, &sp));
         if !tau.is_finite() {
             return Err(Failure::NonFiniteTorque { k });
         }

@@ -4,12 +4,9 @@ use crate::BadInput;
 use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
-use twip_core::design::{dlqr, lqr, zoh};
+use twip_core::design::{LqrWeights, dlqr, zoh};
 use twip_core::{Model, Params, linearize};
 use twip_sim::Scenario;
-
-/// Default `--q` (the diagonal of Q), the same as scenario kind `"lqr"`.
-const DEFAULT_Q: [f64; 4] = [10.0, 10.0, 1.0, 0.1];
 
 /// `twip lqr`.
 #[derive(Debug, Args)]
@@ -21,7 +18,7 @@ pub struct LqrArgs {
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "Q1,Q2,Q3,Q4")]
     pub q: Option<Vec<f64>>,
     /// Input weight r (> 0).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = LqrWeights::default().r)]
     pub r: f64,
     /// Design the discrete LQR on the zero-order-hold model with this sample period (seconds)
     /// (cost summed per sample, not scaled by the period).
@@ -68,21 +65,18 @@ pub fn run(a: LqrArgs) -> anyhow::Result<()> {
     };
     let nominal = sc.controller.nominal().copied().unwrap_or_else(Params::paper);
     let qd: [f64; 4] = match &a.q {
-        None => DEFAULT_Q,
+        None => LqrWeights::default().q,
         Some(v) => <[f64; 4]>::try_from(v.as_slice())
             .map_err(|_| BadInput(format!("--q must list 4 numbers (the diagonal of Q), got {}", v.len())))?,
     };
-    let mut q = [[0.0; 4]; 4];
-    for (i, (row, v)) in q.iter_mut().zip(qd).enumerate() {
-        row[i] = v;
-    }
+    let weights = LqrWeights { q: qd, r: a.r };
     let model = Model::try_new(nominal).map_err(|e| BadInput(format!("controller.nominal: {e}")))?;
     let lin = linearize(&model);
     let design = match a.dt {
-        None => lqr(&lin.a, &lin.b, &q, a.r),
+        None => weights.lqr(&lin),
         Some(dt) => {
             let d = zoh(&lin.a, &lin.b, dt).map_err(|e| BadInput(format!("--dt: {e}")))?;
-            dlqr(&d.a, &d.b, &q, a.r)
+            dlqr(&d.a, &d.b, &weights.q_matrix(), a.r)
         }
     }
     .map_err(|e| BadInput(format!("no LQR design for Q = diag({qd:?}), r = {}: {e}", a.r)))?;

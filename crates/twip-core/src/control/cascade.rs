@@ -22,9 +22,34 @@
 
 use super::spong::AdaptiveBound;
 use super::write_signals;
-use crate::fuzzy::{Activation, FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, FuzzyOutput};
+use crate::fuzzy::{Activation, FuzzyBalanceConfig, FuzzyBalanceLaw, FuzzyEval, FuzzyOutput};
 use crate::real::{clamp, sign};
-use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, linearize, trig};
+use crate::validate::{Field, Range};
+use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, Telemetry, linearize, trig};
+
+/// The settings of [`CascadeConfig`] with their allowed ranges (names as in scenario files;
+/// the fuzzy loop's are [`crate::fuzzy::fields`], the adaptive bound's
+/// [`super::spong::fields`]).
+pub mod fields {
+    use super::{Field, Range};
+
+    /// `Λ11` [1/s], > 0.
+    pub const LAMBDA: Field = Field::new("lambda", Range::POSITIVE);
+    /// `K11`, > 0.
+    pub const K: Field = Field::new("k", Range::POSITIVE);
+    /// The time-scale `N`, > 0.
+    pub const TIME_SCALE: Field = Field::new("time_scale", Range::POSITIVE);
+    /// The gain factor `g`, > 0.
+    pub const GAIN_FACTOR: Field = Field::new("gain_factor", Range::POSITIVE);
+    /// The fixed uncertainty bound `ρ` \[kg\], ≥ 0.
+    pub const RHO: Field = Field::new("rho", Range::NONNEGATIVE);
+    /// The boundary layer `ε` [m²/s³], > 0.
+    pub const EPS: Field = Field::new("eps", Range::POSITIVE);
+    /// The largest tilt reference `θ_max` \[rad\], in (0, π/2).
+    pub const THETA_MAX: Field = Field::new("theta_max", Range::TILT);
+    /// The Slotine–Li gain of `π1`, ≥ 0 (when set).
+    pub const PARAMETER_ADAPTATION: Field = Field::new("parameter_adaptation", Range::NONNEGATIVE);
+}
 
 /// Settings of [`AdaptiveRobustFuzzy`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,30 +129,20 @@ impl<T: Real> CascadeConfig<T> {
         c
     }
 
-    /// Checks every setting; the error names the field.
+    /// Checks every setting against its range ([`fields`]); the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        ParamError::require_positive(&[
-            ("lambda", self.lambda),
-            ("k", self.k),
-            ("time_scale", self.time_scale),
-            ("gain_factor", self.gain_factor),
-            ("eps", self.eps),
-            ("theta_max", self.theta_max),
-        ])?;
-        ParamError::require_nonnegative(&[("rho", self.rho)])?;
-        if self.theta_max >= T::FRAC_PI_2() {
-            return Err(ParamError::NonPositive("pi/2 - theta_max"));
-        }
+        fields::LAMBDA.check(self.lambda)?;
+        fields::K.check(self.k)?;
+        fields::TIME_SCALE.check(self.time_scale)?;
+        fields::GAIN_FACTOR.check(self.gain_factor)?;
+        fields::EPS.check(self.eps)?;
+        fields::THETA_MAX.check(self.theta_max)?;
+        fields::RHO.check(self.rho)?;
         if let Some(a) = &self.adapt {
             a.validate()?;
         }
         if let Some(g) = self.parameter_adaptation {
-            if !g.is_finite() {
-                return Err(ParamError::NonFinite("parameter_adaptation"));
-            }
-            if g < T::zero() {
-                return Err(ParamError::Negative("parameter_adaptation"));
-            }
+            fields::PARAMETER_ADAPTATION.check(g)?;
         }
         self.fuzzy.validate()
     }
@@ -173,12 +188,42 @@ pub struct CascadeTerms<T> {
 pub const SIGNAL_NAMES: [&str; 13] =
     ["y_tilde", "sigma", "w", "u", "force", "rho_hat", "pi1_hat", "e_n", "de_n", "u_n", "w1", "w2", "w3"];
 
+/// The state of [`AdaptiveRobustFuzzy`]: the estimates and the last sample's terms.
+/// [`CascadeState::initial`] is the reset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CascadeState<T> {
+    /// The bound estimate `ρ̂` \[kg\].
+    pub rho_hat: T,
+    /// The estimate `π̂1` \[kg\] (Slotine–Li adaptation; the nominal `π1` otherwise).
+    pub pi1_hat: T,
+    /// The terms of the last sample (all zero before the first).
+    pub last: CascadeTerms<T>,
+    /// `false` before the first sample and after a reset (the readouts are then all zero).
+    pub sampled: bool,
+}
+
+impl<T: Real> CascadeState<T> {
+    /// The state before the first sample: `ρ̂ = ρ0` of the adaptive bound (`ρ` without one),
+    /// `π̂1` the nominal `π1`, no terms yet.
+    #[must_use]
+    pub fn initial(config: &CascadeConfig<T>, nominal: &Pi<T>) -> Self {
+        Self {
+            rho_hat: config.adapt.map_or(config.rho, |a| a.rho0),
+            pi1_hat: nominal.pi1(),
+            last: CascadeTerms::default(),
+            sampled: false,
+        }
+    }
+}
+
 /// The adaptive-robust + fuzzy cascade; see the module docs.
+///
+/// Its settings ([`CascadeConfig`]), the constants derived from them and from the belief of the
+/// plant at construction, and its [`CascadeState`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AdaptiveRobustFuzzy<T: Real> {
     config: CascadeConfig<T>,
     pi: Pi<T>,
-    r: T,
     h0: T,
     lam: T,
     k: T,
@@ -188,12 +233,8 @@ pub struct AdaptiveRobustFuzzy<T: Real> {
     tilt_gain: [T; 2],
     /// `1 / eps` of the boundary layer.
     inv_eps: T,
-    fuzzy: FuzzyBalance<T>,
-    rho_hat: T,
-    pi1_hat: T,
-    last: CascadeTerms<T>,
-    /// `false` before the first sample and after a reset (the readouts are then all zero).
-    sampled: bool,
+    fuzzy: FuzzyBalanceLaw<T>,
+    state: CascadeState<T>,
 }
 
 impl<T: Real> AdaptiveRobustFuzzy<T> {
@@ -203,25 +244,18 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
         let model = Model::try_new(nominal)?;
         let pi = *model.pi();
         let r = nominal.wheel_radius;
-        let fuzzy = FuzzyBalance::try_new(config.fuzzy)?;
-        let mut c = Self {
+        Ok(Self {
             config,
             pi,
-            r,
             h0: balance_offset(&pi, r),
             lam: config.lambda / config.time_scale,
             k: config.gain_factor * config.k / config.time_scale,
             sin_max: config.theta_max.sin(),
             tilt_gain: [r / pi.pi4(), pi.pi2() / (pi.pi1() * pi.pi4())],
             inv_eps: T::one() / config.eps,
-            fuzzy,
-            rho_hat: T::zero(),
-            pi1_hat: pi.pi1(),
-            last: CascadeTerms::default(),
-            sampled: false,
-        };
-        c.reset();
-        Ok(c)
+            fuzzy: FuzzyBalanceLaw::try_new(config.fuzzy)?,
+            state: CascadeState::initial(&config, &pi),
+        })
     }
 
     /// The balance-point offset `h0` \[m\] this controller uses.
@@ -233,20 +267,20 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
     /// The current bound estimate `ρ̂` \[kg\].
     #[must_use]
     pub fn rho_hat(&self) -> T {
-        self.rho_hat
+        self.state.rho_hat
     }
 
     /// The terms of the last sample.
     #[must_use]
     pub fn last_terms(&self) -> &CascadeTerms<T> {
-        &self.last
+        &self.state.last
     }
 
     /// The inner fuzzy evaluation of the last sample with its rule activation, recomputed from
     /// the stored normalized inputs (all zero before the first sample and after a reset).
     #[must_use]
     pub fn last_fuzzy(&self) -> FuzzyEval<T> {
-        if self.sampled { self.fuzzy.expand(&self.last.fuzzy) } else { FuzzyEval::default() }
+        if self.state.sampled { self.fuzzy.expand(&self.state.last.fuzzy) } else { FuzzyEval::default() }
     }
 
     /// The settings.
@@ -254,11 +288,17 @@ impl<T: Real> AdaptiveRobustFuzzy<T> {
     pub fn config(&self) -> &CascadeConfig<T> {
         &self.config
     }
+
+    /// The state (what [`Controller::reset`] restores to [`CascadeState::initial`]).
+    #[must_use]
+    pub fn state(&self) -> &CascadeState<T> {
+        &self.state
+    }
 }
 
 impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
     #[inline]
-    fn control(&mut self, _t: T, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+    fn control(&mut self, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
         let (lam, h0) = (self.lam, self.h0);
         let y_tilde = s.x + h0 * s.theta - sp.x;
         let y_tilde_dot = s.x_dot + h0 * s.theta_dot - sp.x_dot;
@@ -267,14 +307,15 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
         let w = y_ddot_r * sigma;
         let eps = self.config.eps;
         let adaptive_parameters = self.config.parameter_adaptation.is_some();
+        let st = &mut self.state;
         let u = if adaptive_parameters {
             T::zero()
         } else if w.abs() > eps {
-            -self.rho_hat * sign(w)
+            -st.rho_hat * sign(w)
         } else {
-            -self.rho_hat * w * self.inv_eps
+            -st.rho_hat * w * self.inv_eps
         };
-        let pi1 = self.pi1_hat;
+        let pi1 = st.pi1_hat;
         let force = y_ddot_r * (pi1 + u) - self.k * sigma;
         let p1 = self.pi.pi1();
         let [ga, gb] = self.tilt_gain;
@@ -288,27 +329,26 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
             && !adaptive_parameters
             && w.is_finite()
         {
-            self.rho_hat = a.step(self.rho_hat, w.abs(), dt);
+            st.rho_hat = a.step(st.rho_hat, w.abs(), dt);
         }
         if let Some(g) = self.config.parameter_adaptation {
-            let next = self.pi1_hat - dt * g * w;
+            let next = st.pi1_hat - dt * g * w;
             // Keep the estimate physical (a mass) and finite.
-            self.pi1_hat = if next.is_finite() { next.max(T::of(0.1) * p1) } else { p1 };
+            st.pi1_hat = if next.is_finite() { next.max(T::of(0.1) * p1) } else { p1 };
         }
-        self.last = CascadeTerms { y_tilde, sigma, w, u, force, theta_ref, fuzzy: fz };
-        self.sampled = true;
+        st.last = CascadeTerms { y_tilde, sigma, w, u, force, theta_ref, fuzzy: fz };
+        st.sampled = true;
         fz.tau
     }
 
     fn reset(&mut self) {
-        self.rho_hat = self.config.adapt.map_or(self.config.rho, |a| a.rho0);
-        self.pi1_hat = self.pi.pi1();
-        self.last = CascadeTerms::default();
-        self.sampled = false;
+        self.state = CascadeState::initial(&self.config, &self.pi);
     }
+}
 
+impl<T: Real> Telemetry<T> for AdaptiveRobustFuzzy<T> {
     fn theta_ref(&self) -> T {
-        self.last.theta_ref
+        self.state.last.theta_ref
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -316,8 +356,9 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
     }
 
     fn signals(&self, out: &mut [T]) {
-        let l = &self.last;
-        let activation = if self.sampled {
+        let st = &self.state;
+        let l = &st.last;
+        let activation = if st.sampled {
             self.fuzzy.engine().activation(l.fuzzy.e_n, l.fuzzy.de_n)
         } else {
             Activation::default()
@@ -331,8 +372,8 @@ impl<T: Real> Controller<T> for AdaptiveRobustFuzzy<T> {
                 l.w,
                 l.u,
                 l.force,
-                self.rho_hat,
-                self.pi1_hat,
+                st.rho_hat,
+                st.pi1_hat,
                 l.fuzzy.e_n,
                 l.fuzzy.de_n,
                 l.fuzzy.u_n,
@@ -352,7 +393,7 @@ mod tests {
     fn nan_position_holds_the_upright_and_the_bound() {
         let mut c = AdaptiveRobustFuzzy::try_new(CascadeConfig::paper(20.0, 20.0), Params::paper()).unwrap();
         let s = State::new(f64::NAN, 0.0, f64::NAN, 0.0);
-        let tau = c.control(0.0, 1e-3, &s, &Setpoint::default());
+        let tau = c.control(1e-3, &s, &Setpoint::default());
         assert!(tau.is_finite());
         assert_eq!(c.theta_ref(), 0.0);
         assert_eq!(c.rho_hat(), 0.3);

@@ -53,7 +53,17 @@
 
 use super::lqr::feedback_terms;
 use super::write_signals;
-use crate::{Controller, Linearization, Model, ParamError, Params, Real, Setpoint, State, trig};
+use crate::design::{DesignError, place};
+use crate::validate::{Field, Range};
+use crate::{Controller, Linearization, Model, ParamError, Params, Real, Setpoint, State, Telemetry, trig};
+
+/// The settings of [`FeedbackLinearizationConfig`] with their allowed ranges.
+pub mod fields {
+    use super::{Field, Range};
+
+    /// Each entry of the outer-loop gain `K'`: any finite number.
+    pub const K: Field = Field::new("k", Range::FINITE);
+}
 
 /// The linearized remainder `(A', B')` after the tilt has been linearized (module docs), for
 /// designing the outer loop on the controller's belief `nominal`.
@@ -76,9 +86,31 @@ pub struct FeedbackLinearizationConfig<T> {
 }
 
 impl<T: Real> FeedbackLinearizationConfig<T> {
-    /// Checks that every gain is finite.
+    /// The outer loop placed (in `f64`, Ackermann's formula) at `poles` [rad/s] on the remainder
+    /// [`pfl_model`] of the belief `nominal`, in this float type. With
+    /// [`crate::design::DEFAULT_POLES`] this is the design default.
+    ///
+    /// ```
+    /// use twip_core::control::feedback_linearization::FeedbackLinearizationConfig;
+    /// use twip_core::design::DEFAULT_POLES;
+    /// use twip_core::{Model, Params};
+    ///
+    /// let nominal = Model::try_new(Params::<f64>::paper()).unwrap();
+    /// let c = FeedbackLinearizationConfig::<f32>::place(&nominal, DEFAULT_POLES)?;
+    /// assert!(c.validate().is_ok());
+    /// # Ok::<(), twip_core::design::DesignError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Those of [`place`].
+    pub fn place(nominal: &Model<f64>, poles: [(f64, f64); 4]) -> Result<Self, DesignError> {
+        let lin = pfl_model(nominal);
+        Ok(Self { k: place(&lin.a, &lin.b, poles)?.map(T::of) })
+    }
+
+    /// Checks that every gain is finite ([`fields::K`]).
     pub fn validate(&self) -> Result<(), ParamError> {
-        if self.k.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(ParamError::NonFinite("k")) }
+        fields::K.check_all(&self.k)
     }
 }
 
@@ -86,13 +118,21 @@ impl<T: Real> FeedbackLinearizationConfig<T> {
 /// [rad/s²], the drift `f` [rad/s²] and the input gain `g` [rad/(s²·N·m)].
 pub const SIGNAL_NAMES: [&str; 3] = ["v", "f", "g"];
 
+/// The state of [`FeedbackLinearization`]: only the last sample's terms (the law is static).
+/// `Default` (all zero) is the reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FeedbackLinearizationState<T> {
+    /// `[v, f, g]` of the last sample ([`SIGNAL_NAMES`]).
+    pub terms: [T; 3],
+}
+
 /// Non-collocated partial feedback linearization with a linear outer loop; see the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FeedbackLinearization<T> {
     config: FeedbackLinearizationConfig<T>,
     model: Model<T>,
     g_min: T,
-    last: [T; 3],
+    state: FeedbackLinearizationState<T>,
 }
 
 impl<T: Real> FeedbackLinearization<T> {
@@ -100,7 +140,7 @@ impl<T: Real> FeedbackLinearization<T> {
     pub fn try_new(config: FeedbackLinearizationConfig<T>, nominal: Params<T>) -> Result<Self, ParamError> {
         config.validate()?;
         let model = Model::try_new(nominal)?;
-        let mut c = Self { config, model, g_min: T::zero(), last: [T::zero(); 3] };
+        let mut c = Self { config, model, g_min: T::zero(), state: FeedbackLinearizationState::default() };
         let (_, g0) = c.drift_and_gain(&State::upright());
         c.g_min = T::of(1e-6) * g0.abs();
         Ok(c)
@@ -110,6 +150,12 @@ impl<T: Real> FeedbackLinearization<T> {
     #[must_use]
     pub fn config(&self) -> &FeedbackLinearizationConfig<T> {
         &self.config
+    }
+
+    /// The state (what [`Controller::reset`] clears).
+    #[must_use]
+    pub fn state(&self) -> &FeedbackLinearizationState<T> {
+        &self.state
     }
 
     /// `(f(s), g(θ))` of `θ'' = f + g τ` for the nominal model.
@@ -129,10 +175,10 @@ impl<T: Real> FeedbackLinearization<T> {
 
 impl<T: Real> Controller<T> for FeedbackLinearization<T> {
     #[inline]
-    fn control(&mut self, _t: T, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+    fn control(&mut self, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
         let v = -feedback_terms(&self.config.k, s, sp).iter().fold(T::zero(), |a, &t| a + t);
         let (f, g) = self.drift_and_gain(s);
-        self.last = [v, f, g];
+        self.state.terms = [v, f, g];
         if !(g.abs() > self.g_min) {
             return T::zero();
         }
@@ -141,28 +187,32 @@ impl<T: Real> Controller<T> for FeedbackLinearization<T> {
     }
 
     fn reset(&mut self) {
-        self.last = [T::zero(); 3];
+        self.state = FeedbackLinearizationState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for FeedbackLinearization<T> {
     fn signal_names(&self) -> &'static [&'static str] {
         &SIGNAL_NAMES
     }
 
     fn signals(&self, out: &mut [T]) {
-        write_signals(out, &self.last);
+        write_signals(out, &self.state.terms);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{eigenvalues, place};
+    use crate::design::eigenvalues;
     use crate::integrate::rk4_step;
     use crate::linearize;
 
     fn gains() -> [f64; 4] {
-        let lin = pfl_model(&Model::try_new(Params::<f64>::paper()).unwrap());
-        place(&lin.a, &lin.b, [(-3.0, 0.0), (-3.5, 0.0), (-4.0, 0.0), (-4.5, 0.0)]).unwrap()
+        let model = Model::try_new(Params::<f64>::paper()).unwrap();
+        let c =
+            FeedbackLinearizationConfig::place(&model, [(-3.0, 0.0), (-3.5, 0.0), (-4.0, 0.0), (-4.5, 0.0)]);
+        c.unwrap().k
     }
 
     #[test]
@@ -173,7 +223,7 @@ mod tests {
         let mut c = FeedbackLinearization::try_new(FeedbackLinearizationConfig { k: gains() }, p).unwrap();
         for s in [State::new(0.3, 0.7, -0.4, 1.3), State::new(-1.0, -1.2, 2.0, -3.0), State::upright()] {
             let sp = Setpoint { x: 1.0, x_dot: 0.2, x_ddot: 0.0 };
-            let tau = c.control(0.0, 1e-3, &s, &sp);
+            let tau = c.control(1e-3, &s, &sp);
             let mut sig = [0.0; 3];
             c.signals(&mut sig);
             let theta_ddot = model.derivative(&s, tau).theta_dot;
@@ -196,7 +246,7 @@ mod tests {
             let f = |x: [f64; 4]| {
                 let s = State::from_array(x);
                 let mut cc = c;
-                let tau = cc.control(0.0, 1e-3, &s, &Setpoint::default());
+                let tau = cc.control(1e-3, &s, &Setpoint::default());
                 model.derivative(&s, tau).to_array()
             };
             let (fp, fm) = (f(sp_), f(sn_));
@@ -225,7 +275,7 @@ mod tests {
         let mut s = State::new(0.0f32, 0.5, 0.0, 0.0);
         let dt = 1e-3f32;
         for k in 0..3000 {
-            let tau = c.control(k as f32 * dt, dt, &s, &Setpoint::default());
+            let tau = c.control(dt, &s, &Setpoint::default());
             s = rk4_step(&|_t: f32, x: &State<f32>| model.derivative(x, tau), 0.0, &s, dt);
             assert!(s.theta.abs() < 0.6, "fell at step {k}: {s:?}");
         }
@@ -239,8 +289,8 @@ mod tests {
         // cos θ = −π1 r / π2: the torque cannot reach the tilt; no command.
         let pi = p.pi();
         let th = (-pi.pi1() * p.wheel_radius / pi.pi2()).acos();
-        assert_eq!(c.control(0.0, 1e-3, &State::new(0.0, th, 0.0, 0.0), &Setpoint::default()), 0.0);
-        assert_eq!(c.control(0.0, 1e-3, &State::new(f64::NAN, 0.0, 0.0, 0.0), &Setpoint::default()), 0.0);
+        assert_eq!(c.control(1e-3, &State::new(0.0, th, 0.0, 0.0), &Setpoint::default()), 0.0);
+        assert_eq!(c.control(1e-3, &State::new(f64::NAN, 0.0, 0.0, 0.0), &Setpoint::default()), 0.0);
         let bad = FeedbackLinearizationConfig { k: [f64::INFINITY, 0.0, 0.0, 0.0] };
         assert_eq!(FeedbackLinearization::try_new(bad, p), Err(ParamError::NonFinite("k")));
     }

@@ -7,12 +7,23 @@
 //! (`docs/PAPER.md`); adding the fuzzy torque (`τ = fuzzy + projection`) falls as well.
 //!
 //! On the *fully actuated twin* (both generalized forces applied directly) Spong's theorem holds:
-//! [`Mode::FullyActuated`] hands `τ_vec` to the plant through [`Controller::generalized_force`].
+//! [`Mode::FullyActuated`] hands `τ_vec` to the plant: [`RobustController::generalized_force`] (the
+//! simulator reads it; a real robot has no such input, and [`Controller::control`] returns 0).
 
 use super::spong::{AdaptiveBound, RobustGains, SpongTerms, slotine_li_step, spong_law};
 use super::write_signals;
-use crate::fuzzy::FuzzyBalance;
-use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State};
+use crate::fuzzy::{FuzzyBalance, FuzzyBalanceLaw};
+use crate::validate::{Field, Range};
+use crate::{Controller, Model, ParamError, Params, Pi, Real, Setpoint, State, Telemetry};
+
+/// The settings of [`RobustConfig`] beyond [`RobustGains`] and [`AdaptiveBound`] (whose ranges are
+/// [`super::spong::fields`]).
+pub mod fields {
+    use super::{Field, Range};
+
+    /// Each Slotine–Li adaptation gain (the diagonal of `Γ`), ≥ 0.
+    pub const SLOTINE_LI: Field = Field::new("slotine_li", Range::NONNEGATIVE);
+}
 
 /// How the vector law is turned into a command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,54 +49,106 @@ pub struct RobustConfig<T> {
     pub mode: Mode,
 }
 
+impl<T: Real> RobustConfig<T> {
+    /// Checks the gains, the adaptive bound and the Slotine–Li gains ([`fields`]); the error
+    /// names the field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.gains.validate()?;
+        if let Some(a) = &self.adapt {
+            a.validate()?;
+        }
+        if let Some(g) = &self.slotine_li {
+            fields::SLOTINE_LI.check_all(g)?;
+        }
+        Ok(())
+    }
+}
+
+/// The state of [`RobustController`]: the estimates and the last evaluation of the law.
+/// [`RobustState::initial`] is the reset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobustState<T> {
+    /// The bound estimate `ρ̂` (fixed at `ρ` without an adaptive bound).
+    pub rho_hat: T,
+    /// The parameter estimate `π̂` (fixed at the nominal `π` without Slotine–Li adaptation).
+    pub pi_hat: Pi<T>,
+    /// The terms of the last evaluation (all zero before the first).
+    pub last: SpongTerms<T>,
+}
+
+impl<T: Real> RobustState<T> {
+    /// The state before the first sample: `ρ̂ = ρ0` of the adaptive bound (`ρ` without one),
+    /// `π̂` the nominal `π`, no terms yet.
+    #[must_use]
+    pub fn initial(config: &RobustConfig<T>, nominal: &Pi<T>) -> Self {
+        Self {
+            rho_hat: config.adapt.map_or(config.gains.rho, |a| a.rho0),
+            pi_hat: *nominal,
+            last: SpongTerms::default(),
+        }
+    }
+}
+
 /// Names of the signals [`RobustController`] reports.
 pub const SIGNAL_NAMES: [&str; 8] =
     ["sigma_x", "sigma_theta", "w_norm", "rho_hat", "f_x", "f_theta", "pi1_hat", "pi4_hat"];
 
 /// Spong's robust law (optionally adaptive) as a controller; see the module docs.
+///
+/// Its settings ([`RobustConfig`]), the belief of the plant and the fuzzy law of
+/// [`Mode::PlusFuzzy`], and its [`RobustState`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobustController<T: Real> {
     config: RobustConfig<T>,
     nominal: Model<T>,
-    fuzzy: FuzzyBalance<T>,
-    rho_hat: T,
-    pi_hat: Pi<T>,
-    last: SpongTerms<T>,
+    fuzzy: FuzzyBalanceLaw<T>,
+    state: RobustState<T>,
 }
 
 impl<T: Real> RobustController<T> {
     /// Builds the controller from its settings, the controller's belief of the plant, and the
-    /// fuzzy controller used by [`Mode::PlusFuzzy`].
+    /// fuzzy controller whose law [`Mode::PlusFuzzy`] adds (its state is not used).
     pub fn try_new(
         config: RobustConfig<T>,
         nominal: Params<T>,
         fuzzy: FuzzyBalance<T>,
     ) -> Result<Self, ParamError> {
-        config.gains.validate()?;
-        if let Some(a) = &config.adapt {
-            a.validate()?;
-        }
+        config.validate()?;
         let nominal = Model::try_new(nominal)?;
-        let rho0 = config.adapt.map_or(config.gains.rho, |a| a.rho0);
-        Ok(Self { config, nominal, fuzzy, rho_hat: rho0, pi_hat: *nominal.pi(), last: SpongTerms::default() })
+        let state = RobustState::initial(&config, nominal.pi());
+        Ok(Self { config, nominal, fuzzy: *fuzzy.law(), state })
     }
 
     /// The terms of the last evaluation.
     #[must_use]
     pub fn last_terms(&self) -> &SpongTerms<T> {
-        &self.last
+        &self.state.last
     }
 
     /// The current bound estimate `ρ̂`.
     #[must_use]
     pub fn rho_hat(&self) -> T {
-        self.rho_hat
+        self.state.rho_hat
     }
 
     /// The settings.
     #[must_use]
     pub fn config(&self) -> &RobustConfig<T> {
         &self.config
+    }
+
+    /// The state (what [`Controller::reset`] restores to [`RobustState::initial`]).
+    #[must_use]
+    pub fn state(&self) -> &RobustState<T> {
+        &self.state
+    }
+
+    /// For [`Mode::FullyActuated`] (the fully actuated twin, a simulation): the generalized force
+    /// `[f_x, f_theta]` `[N, N·m]` of the last sample, which the plant receives instead of the
+    /// motor torque; `None` in the other modes.
+    #[must_use]
+    pub fn generalized_force(&self) -> Option<[T; 2]> {
+        (self.config.mode == Mode::FullyActuated).then_some(self.state.last.tau_vec)
     }
 
     /// `Bᵀ τ_vec / (Bᵀ B)` with the nominal wheel radius.
@@ -96,14 +159,15 @@ impl<T: Real> RobustController<T> {
 }
 
 impl<T: Real> Controller<T> for RobustController<T> {
-    fn control(&mut self, _t: T, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
-        let terms = spong_law(&self.config.gains, &self.pi_hat, self.rho_hat, s, sp);
-        self.last = terms;
+    fn control(&mut self, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+        let st = &mut self.state;
+        let terms = spong_law(&self.config.gains, &st.pi_hat, st.rho_hat, s, sp);
+        st.last = terms;
         if let Some(a) = &self.config.adapt {
-            self.rho_hat = a.step(self.rho_hat, terms.w_norm, dt);
+            st.rho_hat = a.step(st.rho_hat, terms.w_norm, dt);
         }
         if let Some(g) = &self.config.slotine_li {
-            self.pi_hat = slotine_li_step(&self.pi_hat, g, &terms.w, dt);
+            st.pi_hat = slotine_li_step(&st.pi_hat, g, &terms.w, dt);
         }
         match self.config.mode {
             Mode::Projection => self.projection(terms.tau_vec),
@@ -113,33 +177,30 @@ impl<T: Real> Controller<T> for RobustController<T> {
     }
 
     fn reset(&mut self) {
-        self.rho_hat = self.config.adapt.map_or(self.config.gains.rho, |a| a.rho0);
-        self.pi_hat = *self.nominal.pi();
-        self.last = SpongTerms::default();
+        self.state = RobustState::initial(&self.config, self.nominal.pi());
     }
+}
 
+impl<T: Real> Telemetry<T> for RobustController<T> {
     fn signal_names(&self) -> &'static [&'static str] {
         &SIGNAL_NAMES
     }
 
     fn signals(&self, out: &mut [T]) {
-        let l = &self.last;
+        let st = &self.state;
+        let l = &st.last;
         write_signals(
             out,
             &[
                 l.sigma[0],
                 l.sigma[1],
                 l.w_norm,
-                self.rho_hat,
+                st.rho_hat,
                 l.tau_vec[0],
                 l.tau_vec[1],
-                self.pi_hat.pi1(),
-                self.pi_hat.pi4(),
+                st.pi_hat.pi1(),
+                st.pi_hat.pi4(),
             ],
         );
-    }
-
-    fn generalized_force(&self) -> Option<[T; 2]> {
-        (self.config.mode == Mode::FullyActuated).then_some(self.last.tau_vec)
     }
 }

@@ -39,7 +39,16 @@
 //! `K = [−1, −2.351, −0.8066, −0.3861]`.
 
 use super::write_signals;
-use crate::{Controller, ParamError, Real, Setpoint, State};
+use crate::validate::{Field, Range};
+use crate::{Controller, ParamError, Real, Setpoint, State, Telemetry};
+
+/// The settings of [`StateFeedbackConfig`] with their allowed ranges.
+pub mod fields {
+    use super::{Field, Range};
+
+    /// Each entry of the gain `K`: any finite number.
+    pub const K: Field = Field::new("k", Range::FINITE);
+}
 
 /// Settings of [`StateFeedback`]: the gain row `K`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,9 +65,9 @@ impl<T: Real> StateFeedbackConfig<T> {
         Self { k: k.map(T::of) }
     }
 
-    /// Checks that every gain is finite; the error names the field.
+    /// Checks that every gain is finite ([`fields::K`]); the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        if self.k.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(ParamError::NonFinite("k")) }
+        fields::K.check_all(&self.k)
     }
 }
 
@@ -86,25 +95,39 @@ pub fn feedback_terms<T: Real>(k: &[T; 4], s: &State<T>, sp: &Setpoint<T>) -> [T
 /// `−K_i (s_i − s_ref,i)` [N·m] (they sum to `τ`).
 pub const SIGNAL_NAMES: [&str; 4] = ["tau_x", "tau_theta", "tau_x_dot", "tau_theta_dot"];
 
+/// The state of [`StateFeedback`]: only the last sample's torque contributions (the law is
+/// static). `Default` (all zero) is the reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StateFeedbackState<T> {
+    /// The contributions `−K_i (s_i − s_ref,i)` [N·m] of the last sample ([`SIGNAL_NAMES`]).
+    pub terms: [T; 4],
+}
+
 /// Linear state feedback `τ = −K (s − s_ref)`; see the module docs. One type for LQR, discrete
 /// LQR and pole placement (only the design of `K` differs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StateFeedback<T> {
     config: StateFeedbackConfig<T>,
-    last: [T; 4],
+    state: StateFeedbackState<T>,
 }
 
 impl<T: Real> StateFeedback<T> {
     /// The controller with gain `config.k`; fails if a gain is not finite.
     pub fn try_new(config: StateFeedbackConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self { config, last: [T::zero(); 4] })
+        Ok(Self { config, state: StateFeedbackState::default() })
     }
 
     /// The settings.
     #[must_use]
     pub fn config(&self) -> &StateFeedbackConfig<T> {
         &self.config
+    }
+
+    /// The state (what [`Controller::reset`] clears).
+    #[must_use]
+    pub fn state(&self) -> &StateFeedbackState<T> {
+        &self.state
     }
 
     /// The gain `K`.
@@ -116,22 +139,24 @@ impl<T: Real> StateFeedback<T> {
 
 impl<T: Real> Controller<T> for StateFeedback<T> {
     #[inline]
-    fn control(&mut self, _t: T, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+    fn control(&mut self, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
         let terms = feedback_terms(&self.config.k, s, sp).map(|v| -v);
-        self.last = terms;
+        self.state.terms = terms;
         terms.iter().fold(T::zero(), |a, &v| a + v)
     }
 
     fn reset(&mut self) {
-        self.last = [T::zero(); 4];
+        self.state = StateFeedbackState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for StateFeedback<T> {
     fn signal_names(&self) -> &'static [&'static str] {
         &SIGNAL_NAMES
     }
 
     fn signals(&self, out: &mut [T]) {
-        write_signals(out, &self.last);
+        write_signals(out, &self.state.terms);
     }
 }
 
@@ -141,7 +166,7 @@ mod tests {
     use crate::integrate::rk4_step;
     use crate::{Model, Params};
 
-    /// The prototype's LQR gain for `Q = diag(10, 10, 1, 0.1)`, `r = 10`.
+    /// The prototype's LQR gain for `Q = diag(10, 10, 1, 0.1)`, `r = 10` (the default weights).
     const K: [f64; 4] = [-1.0, -2.351_016_62, -0.806_564_35, -0.386_115_95];
 
     #[test]
@@ -149,7 +174,7 @@ mod tests {
         let mut c = StateFeedback::try_new(StateFeedbackConfig { k: K }).unwrap();
         let sp = Setpoint { x: 1.0, x_dot: 0.5, x_ddot: 3.0 };
         let s = State::new(0.2, 0.1, -0.3, 0.4);
-        let tau = c.control(0.0, 1e-3, &s, &sp);
+        let tau = c.control(1e-3, &s, &sp);
         let want = -(K[0] * (0.2 - 1.0) + K[1] * 0.1 + K[2] * (-0.3 - 0.5) + K[3] * 0.4);
         assert!((tau - want).abs() < 1e-15);
         let mut sig = [0.0; 4];
@@ -164,6 +189,7 @@ mod tests {
     fn non_finite_gain_is_rejected() {
         let cfg = StateFeedbackConfig { k: [0.0, f64::NAN, 0.0, 0.0] };
         assert_eq!(StateFeedback::try_new(cfg), Err(ParamError::NonFinite("k")));
+        assert_eq!(fields::K.range, Range::FINITE);
     }
 
     #[test]
@@ -175,7 +201,7 @@ mod tests {
         let dt = 1e-3f32;
         let sp = Setpoint::default();
         for k in 0..4000 {
-            let tau = c.control(k as f32 * dt, dt, &s, &sp);
+            let tau = c.control(dt, &s, &sp);
             s = rk4_step(&|_t: f32, x: &State<f32>| model.derivative(x, tau), 0.0, &s, dt);
             assert!(s.theta.abs() < 0.3, "fell at step {k}: {s:?}");
         }

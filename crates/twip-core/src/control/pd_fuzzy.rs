@@ -27,10 +27,22 @@
 //! None: the law is static; the position loop is the same static map. The sample period is not
 //! used.
 
-use super::pid::{TiltReference, nonnegative};
+use super::pid::TiltReference;
 use super::write_signals;
-use crate::fuzzy::{FuzzyBalance, FuzzyBalanceConfig, FuzzyEval};
-use crate::{Controller, ParamError, Real, Setpoint, State};
+use crate::fuzzy::{FuzzyBalanceConfig, FuzzyBalanceLaw, FuzzyEval};
+use crate::validate::{Field, Range};
+use crate::{Controller, ParamError, Real, Setpoint, State, Telemetry};
+
+/// The settings of [`PdFuzzyConfig`] with their allowed ranges (the position loop's are
+/// [`super::pid::fields`], the fuzzy term's [`crate::fuzzy::fields`]).
+pub mod fields {
+    use super::{Field, Range};
+
+    /// The proportional gain `k_p` [N·m/rad], ≥ 0.
+    pub const KP: Field = Field::new("kp", Range::NONNEGATIVE);
+    /// The derivative gain `k_d` [N·m·s/rad], ≥ 0.
+    pub const KD: Field = Field::new("kd", Range::NONNEGATIVE);
+}
 
 /// Settings of [`PdFuzzy`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,11 +73,11 @@ impl<T: Real> PdFuzzyConfig<T> {
         }
     }
 
-    /// Checks every setting; the error names the field.
+    /// Checks every setting against its range ([`fields`]); the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.position.validate()?;
-        nonnegative("kp", self.kp)?;
-        nonnegative("kd", self.kd)?;
+        fields::KP.check(self.kp)?;
+        fields::KD.check(self.kd)?;
         self.fuzzy.validate()
     }
 }
@@ -74,27 +86,31 @@ impl<T: Real> PdFuzzyConfig<T> {
 /// the fuzzy controller's normalized inputs and output.
 pub const SIGNAL_NAMES: [&str; 5] = ["tau_pd", "tau_fuzzy", "e_n", "de_n", "u_n"];
 
+/// The state of [`PdFuzzy`]: the last sample's terms (the law is static). `Default` (all zero)
+/// is the reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PdFuzzyState<T> {
+    /// The tilt reference of the last sample \[rad\].
+    pub theta_ref: T,
+    /// The PD part of the last torque [N·m].
+    pub tau_pd: T,
+    /// The fuzzy part of the last sample, with its activation.
+    pub last: FuzzyEval<T>,
+}
+
 /// PD + Table 1 fuzzy tilt controller with a position loop; see the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PdFuzzy<T> {
     config: PdFuzzyConfig<T>,
-    fuzzy: FuzzyBalance<T>,
-    theta_ref: T,
-    tau_pd: T,
-    last: FuzzyEval<T>,
+    fuzzy: FuzzyBalanceLaw<T>,
+    state: PdFuzzyState<T>,
 }
 
 impl<T: Real> PdFuzzy<T> {
     /// The controller with the given settings; fails if a setting is out of range.
     pub fn try_new(config: PdFuzzyConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self {
-            config,
-            fuzzy: FuzzyBalance::try_new(config.fuzzy)?,
-            theta_ref: T::zero(),
-            tau_pd: T::zero(),
-            last: FuzzyEval::default(),
-        })
+        Ok(Self { config, fuzzy: FuzzyBalanceLaw::try_new(config.fuzzy)?, state: PdFuzzyState::default() })
     }
 
     /// The settings.
@@ -102,29 +118,36 @@ impl<T: Real> PdFuzzy<T> {
     pub fn config(&self) -> &PdFuzzyConfig<T> {
         &self.config
     }
+
+    /// The state (what [`Controller::reset`] clears).
+    #[must_use]
+    pub fn state(&self) -> &PdFuzzyState<T> {
+        &self.state
+    }
 }
 
 impl<T: Real> Controller<T> for PdFuzzy<T> {
     #[inline]
-    fn control(&mut self, _t: T, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+    fn control(&mut self, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
         let theta_ref = self.config.position.theta_ref(s, sp);
         let e = s.theta - theta_ref;
         let tau_pd = self.config.kp * e + self.config.kd * s.theta_dot;
         let fz = self.fuzzy.evaluate(e, s.theta_dot);
-        self.theta_ref = theta_ref;
-        self.tau_pd = if tau_pd.is_finite() { tau_pd } else { T::zero() };
-        self.last = fz;
-        self.tau_pd + fz.tau
+        let st = &mut self.state;
+        st.theta_ref = theta_ref;
+        st.tau_pd = if tau_pd.is_finite() { tau_pd } else { T::zero() };
+        st.last = fz;
+        st.tau_pd + fz.tau
     }
 
     fn reset(&mut self) {
-        self.theta_ref = T::zero();
-        self.tau_pd = T::zero();
-        self.last = FuzzyEval::default();
+        self.state = PdFuzzyState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for PdFuzzy<T> {
     fn theta_ref(&self) -> T {
-        self.theta_ref
+        self.state.theta_ref
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -132,8 +155,9 @@ impl<T: Real> Controller<T> for PdFuzzy<T> {
     }
 
     fn signals(&self, out: &mut [T]) {
-        let l = &self.last;
-        write_signals(out, &[self.tau_pd, l.tau, l.e_n, l.de_n, l.u_n]);
+        let st = &self.state;
+        let l = &st.last;
+        write_signals(out, &[st.tau_pd, l.tau, l.e_n, l.de_n, l.u_n]);
     }
 }
 
@@ -148,16 +172,16 @@ mod tests {
         let cfg = PdFuzzyConfig::<f64>::paper();
         let mut c = PdFuzzy::try_new(cfg).unwrap();
         let s = State::new(0.0, 0.125, 0.0, 0.0);
-        let tau = c.control(0.0, 1e-3, &s, &Setpoint::default());
+        let tau = c.control(1e-3, &s, &Setpoint::default());
         // e_n = 0.25, de_n = 0: the fuzzy term is 0.25 N·m (fuzzy module docs).
         assert!((tau - (0.125 + 0.25)).abs() < 1e-12, "{tau}");
         let mut sig = [0.0; 5];
         c.signals(&mut sig);
         assert!((sig[0] + sig[1] - tau).abs() < 1e-15);
         // Odd symmetry.
-        let tau_neg = c.control(0.0, 1e-3, &State::new(0.0, -0.125, 0.0, 0.0), &Setpoint::default());
+        let tau_neg = c.control(1e-3, &State::new(0.0, -0.125, 0.0, 0.0), &Setpoint::default());
         assert!((tau + tau_neg).abs() < 1e-12);
-        assert!(c.control(0.0, 1e-3, &State::new(0.0, f64::NAN, 0.0, 0.0), &Setpoint::default()).is_finite());
+        assert!(c.control(1e-3, &State::new(0.0, f64::NAN, 0.0, 0.0), &Setpoint::default()).is_finite());
     }
 
     #[test]
@@ -167,7 +191,7 @@ mod tests {
         let mut s = State::new(0.0f32, 0.3, 0.0, 0.0);
         let dt = 1e-3f32;
         for k in 0..3000 {
-            let tau = c.control(k as f32 * dt, dt, &s, &Setpoint::default());
+            let tau = c.control(dt, &s, &Setpoint::default());
             s = rk4_step(&|_t: f32, x: &State<f32>| model.derivative(x, tau), 0.0, &s, dt);
             assert!(s.theta.abs() < 0.5, "fell at step {k}: {s:?}");
         }
@@ -177,9 +201,10 @@ mod tests {
     #[test]
     fn validation_names_the_field() {
         let ok = PdFuzzyConfig::<f64>::paper();
-        assert_eq!(PdFuzzyConfig { kd: -1.0, ..ok }.validate(), Err(ParamError::Negative("kd")));
+        let out = |field, range| Err(ParamError::OutOfRange { field, range });
+        assert_eq!(PdFuzzyConfig { kd: -1.0, ..ok }.validate(), out("kd", Range::NONNEGATIVE));
         let mut f = ok;
         f.fuzzy.u_scale = 0.0;
-        assert_eq!(f.validate(), Err(ParamError::NonPositive("u_scale")));
+        assert_eq!(f.validate(), out("u_scale", Range::POSITIVE));
     }
 }

@@ -52,7 +52,37 @@
 
 use super::write_signals;
 use crate::real::clamp;
-use crate::{Controller, ParamError, Real, Setpoint, State};
+use crate::validate::{Field, Range};
+use crate::{Controller, ParamError, Real, Setpoint, State, Telemetry};
+
+/// The settings of [`PidConfig`] and [`TiltReference`] with their allowed ranges (names as in
+/// scenario files: the position loop's are prefixed `position_`).
+pub mod fields {
+    use super::{Field, Range};
+
+    /// The position gain `k_p,x` [rad/m], ≥ 0.
+    pub const POSITION_KP: Field = Field::new("position_kp", Range::NONNEGATIVE);
+    /// The velocity gain `k_d,x` [rad·s/m], ≥ 0.
+    pub const POSITION_KD: Field = Field::new("position_kd", Range::NONNEGATIVE);
+    /// The largest tilt reference `θ_max` \[rad\], in (0, π/2).
+    pub const THETA_MAX: Field = Field::new("theta_max", Range::TILT);
+    /// The tilt proportional gain `k_p` [N·m/rad], > 0 (the stabilizing sign, module docs).
+    pub const KP: Field = Field::new("kp", Range::POSITIVE);
+    /// The tilt integral gain `k_i` [N·m/(rad·s)], ≥ 0.
+    pub const KI: Field = Field::new("ki", Range::NONNEGATIVE);
+    /// The tilt derivative gain `k_d` [N·m·s/rad], ≥ 0.
+    pub const KD: Field = Field::new("kd", Range::NONNEGATIVE);
+    /// The derivative filter's time constant `T_f` \[s\], ≥ 0.
+    pub const DERIVATIVE_FILTER: Field = Field::new("derivative_filter", Range::NONNEGATIVE);
+    /// The torque limit `τ_max` [N·m], > 0 (when set).
+    pub const TAU_MAX: Field = Field::new("tau_max", Range::POSITIVE);
+    /// The back-calculation tracking time `T_t` \[s\], > 0.
+    pub const TRACKING_TIME: Field = Field::new("tracking_time", Range::POSITIVE);
+}
+
+/// The design default of the back-calculation tracking time `T_t` \[s\]
+/// ([`AntiWindup::back_calculation`]).
+pub const DEFAULT_TRACKING_TIME: f64 = 0.05;
 
 /// The outer position loop shared by [`CascadePid`] and [`super::pd_fuzzy::PdFuzzy`]: a PD on
 /// the position error whose output is a bounded tilt reference.
@@ -70,12 +100,9 @@ impl<T: Real> TiltReference<T> {
     /// Checks the gains (finite, ≥ 0) and `θ_max` (in (0, π/2)); names are prefixed `position_`
     /// as in scenario files.
     pub fn validate(&self) -> Result<(), ParamError> {
-        nonnegative("position_kp", self.kp)?;
-        nonnegative("position_kd", self.kd)?;
-        positive("theta_max", self.theta_max)?;
-        if self.theta_max >= T::FRAC_PI_2() {
-            return Err(ParamError::NonPositive("pi/2 - theta_max"));
-        }
+        fields::POSITION_KP.check(self.kp)?;
+        fields::POSITION_KD.check(self.kd)?;
+        fields::THETA_MAX.check(self.theta_max)?;
         Ok(())
     }
 
@@ -98,6 +125,14 @@ pub enum AntiWindup<T> {
         /// Tracking time constant `T_t` \[s\], > 0.
         tracking_time: T,
     },
+}
+
+impl<T: Real> AntiWindup<T> {
+    /// Back-calculation with the default tracking time [`DEFAULT_TRACKING_TIME`] (0.05 s).
+    #[must_use]
+    pub fn back_calculation() -> Self {
+        Self::BackCalculation { tracking_time: T::of(DEFAULT_TRACKING_TIME) }
+    }
 }
 
 /// What the D term differentiates.
@@ -152,39 +187,19 @@ impl<T: Real> PidConfig<T> {
         }
     }
 
-    /// Checks every setting; the error names the field.
+    /// Checks every setting against its range ([`fields`]); the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.position.validate()?;
-        positive("kp", self.kp)?;
-        nonnegative("ki", self.ki)?;
-        nonnegative("kd", self.kd)?;
-        nonnegative("derivative_filter", self.derivative_filter)?;
+        fields::KP.check(self.kp)?;
+        fields::KI.check(self.ki)?;
+        fields::KD.check(self.kd)?;
+        fields::DERIVATIVE_FILTER.check(self.derivative_filter)?;
         if let Some(m) = self.tau_max {
-            positive("tau_max", m)?;
+            fields::TAU_MAX.check(m)?;
         }
         if let AntiWindup::BackCalculation { tracking_time } = self.anti_windup {
-            positive("tracking_time", tracking_time)?;
+            fields::TRACKING_TIME.check(tracking_time)?;
         }
-        Ok(())
-    }
-}
-
-pub(crate) fn positive<T: Real>(name: &'static str, v: T) -> Result<(), ParamError> {
-    if !v.is_finite() {
-        Err(ParamError::NonFinite(name))
-    } else if v <= T::zero() {
-        Err(ParamError::NonPositive(name))
-    } else {
-        Ok(())
-    }
-}
-
-pub(crate) fn nonnegative<T: Real>(name: &'static str, v: T) -> Result<(), ParamError> {
-    if !v.is_finite() {
-        Err(ParamError::NonFinite(name))
-    } else if v < T::zero() {
-        Err(ParamError::Negative(name))
-    } else {
         Ok(())
     }
 }
@@ -209,27 +224,32 @@ pub struct PidTerms<T> {
 /// Names of the signals [`CascadePid`] reports.
 pub const SIGNAL_NAMES: [&str; 6] = ["e", "p_term", "i_term", "d_term", "tau_unsat", "d_filtered"];
 
+/// The state of [`CascadePid`]: the integrator, the derivative filter, the previous tilt and the
+/// last sample's terms. `Default` (all zero, no previous tilt) is the reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PidState<T> {
+    /// The integral term `I` [N·m].
+    pub integral: T,
+    /// The filtered derivative `d` [rad/s].
+    pub d_filtered: T,
+    /// The tilt of the previous sample \[rad\]; `None` before the first.
+    pub prev_theta: Option<T>,
+    /// The terms of the last sample.
+    pub last: PidTerms<T>,
+}
+
 /// The cascade PID controller; see the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CascadePid<T> {
     config: PidConfig<T>,
-    integral: T,
-    d_filtered: T,
-    prev_theta: Option<T>,
-    last: PidTerms<T>,
+    state: PidState<T>,
 }
 
 impl<T: Real> CascadePid<T> {
     /// The controller with the given settings; fails if a setting is out of range.
     pub fn try_new(config: PidConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self {
-            config,
-            integral: T::zero(),
-            d_filtered: T::zero(),
-            prev_theta: None,
-            last: PidTerms::default(),
-        })
+        Ok(Self { config, state: PidState::default() })
     }
 
     /// The settings.
@@ -238,39 +258,46 @@ impl<T: Real> CascadePid<T> {
         &self.config
     }
 
+    /// The state (what [`Controller::reset`] clears).
+    #[must_use]
+    pub fn state(&self) -> &PidState<T> {
+        &self.state
+    }
+
     /// The terms of the last sample.
     #[must_use]
     pub fn last_terms(&self) -> &PidTerms<T> {
-        &self.last
+        &self.state.last
     }
 
     /// The integrator state `I` [N·m].
     #[must_use]
     pub fn integral(&self) -> T {
-        self.integral
+        self.state.integral
     }
 }
 
 impl<T: Real> Controller<T> for CascadePid<T> {
-    fn control(&mut self, _t: T, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+    fn control(&mut self, dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
         let c = &self.config;
+        let st = &mut self.state;
         let theta_ref = c.position.theta_ref(s, sp);
         let e = s.theta - theta_ref;
         let step = dt.is_finite() && dt > T::zero();
         // The increment of the tilt over the sample, `dt θ'`.
         let increment = match c.derivative {
-            DerivativeSource::TiltDifference => self.prev_theta.map(|prev| s.theta - prev),
+            DerivativeSource::TiltDifference => st.prev_theta.map(|prev| s.theta - prev),
             DerivativeSource::MeasuredRate => Some(dt * s.theta_dot),
         };
         if step && let Some(inc) = increment {
             // Backward Euler of T_f d' + d = θ': exact for T_f = 0 (the raw difference).
-            let next = (c.derivative_filter * self.d_filtered + inc) / (c.derivative_filter + dt);
-            self.d_filtered = if next.is_finite() { next } else { T::zero() };
+            let next = (c.derivative_filter * st.d_filtered + inc) / (c.derivative_filter + dt);
+            st.d_filtered = if next.is_finite() { next } else { T::zero() };
         }
-        self.prev_theta = Some(s.theta);
+        st.prev_theta = Some(s.theta);
         let p = c.kp * e;
-        let d = c.kd * self.d_filtered;
-        let i = self.integral;
+        let d = c.kd * st.d_filtered;
+        let i = st.integral;
         let tau_unsat = p + i + d;
         let tau = match c.tau_max {
             Some(m) => clamp(tau_unsat, -m, m),
@@ -288,22 +315,21 @@ impl<T: Real> Controller<T> for CascadePid<T> {
                     c.ki * e + (tau - tau_unsat) / tracking_time
                 }
             };
-            let next = self.integral + dt * rate;
-            self.integral = if next.is_finite() { next } else { T::zero() };
+            let next = st.integral + dt * rate;
+            st.integral = if next.is_finite() { next } else { T::zero() };
         }
-        self.last = PidTerms { theta_ref, e, p, i, d, tau_unsat };
+        st.last = PidTerms { theta_ref, e, p, i, d, tau_unsat };
         if tau.is_finite() { tau } else { T::zero() }
     }
 
     fn reset(&mut self) {
-        self.integral = T::zero();
-        self.d_filtered = T::zero();
-        self.prev_theta = None;
-        self.last = PidTerms::default();
+        self.state = PidState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for CascadePid<T> {
     fn theta_ref(&self) -> T {
-        self.last.theta_ref
+        self.state.last.theta_ref
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -311,8 +337,9 @@ impl<T: Real> Controller<T> for CascadePid<T> {
     }
 
     fn signals(&self, out: &mut [T]) {
-        let l = &self.last;
-        write_signals(out, &[l.e, l.p, l.i, l.d, l.tau_unsat, self.d_filtered]);
+        let st = &self.state;
+        let l = &st.last;
+        write_signals(out, &[l.e, l.p, l.i, l.d, l.tau_unsat, st.d_filtered]);
     }
 }
 
@@ -329,8 +356,8 @@ mod tests {
         let dt = T::of(1e-3);
         let sp = Setpoint::default();
         let mut max_theta = T::zero();
-        for k in 0..steps {
-            let tau = c.control(T::of(k as f64) * dt, dt, &s, &sp);
+        for _ in 0..steps {
+            let tau = c.control(dt, &s, &sp);
             s = rk4_step(&|_t: T, x: &State<T>| model.derivative(x, tau), T::zero(), &s, dt);
             max_theta = max_theta.max(s.theta.abs());
             if max_theta > T::of(1.5) {
@@ -367,7 +394,7 @@ mod tests {
         let mut s = State::new(0.0, 0.05, 0.0, 0.0);
         let sp = Setpoint::default();
         for _ in 0..1000 {
-            let tau = cw.control(0.0, 1e-3, &s, &sp);
+            let tau = cw.control(1e-3, &s, &sp);
             s = rk4_step(&|_t: f64, x: &State<f64>| model.derivative(x, tau), 0.0, &s, 1e-3);
         }
         assert!(s.theta.abs() > 1.0, "the wrong sign should fall: {s:?}");
@@ -387,21 +414,22 @@ mod tests {
         let s = State::new(0.0, 0.5, 0.0, 0.0);
         let sp = Setpoint::default();
         for _ in 0..100 {
-            assert_eq!(c.control(0.0, 1e-3, &s, &sp), 0.1);
+            assert_eq!(c.control(1e-3, &s, &sp), 0.1);
         }
         assert_eq!(c.integral(), 0.0, "saturated with the error pushing further: frozen");
         // Back-calculation bleeds the excess: the integral goes negative toward the limit.
-        cfg.anti_windup = AntiWindup::BackCalculation { tracking_time: 0.05 };
+        cfg.anti_windup = AntiWindup::back_calculation();
+        assert_eq!(cfg.anti_windup, AntiWindup::BackCalculation { tracking_time: 0.05 });
         let mut c = CascadePid::try_new(cfg).unwrap();
         for _ in 0..100 {
-            c.control(0.0, 1e-3, &s, &sp);
+            c.control(1e-3, &s, &sp);
         }
         assert!(c.integral() < 0.0, "{}", c.integral());
         // Without a limit the integral grows.
         cfg.tau_max = None;
         let mut c = CascadePid::try_new(cfg).unwrap();
         for _ in 0..100 {
-            c.control(0.0, 1e-3, &s, &sp);
+            c.control(1e-3, &s, &sp);
         }
         assert!((c.integral() - 2.0 * 0.5 * 0.1).abs() < 1e-9, "{}", c.integral());
     }
@@ -413,43 +441,47 @@ mod tests {
         let mut c = CascadePid::try_new(cfg).unwrap();
         // A jump of the setpoint changes θ_ref but not the derivative term.
         let s = State::new(0.0, 0.0, 0.0, 0.0);
-        c.control(0.0, 1e-3, &s, &Setpoint::default());
-        c.control(1e-3, 1e-3, &s, &Setpoint { x: 0.1, x_dot: 0.0, x_ddot: 0.0 });
+        c.control(1e-3, &s, &Setpoint::default());
+        c.control(1e-3, &s, &Setpoint { x: 0.1, x_dot: 0.0, x_ddot: 0.0 });
         assert_eq!(c.last_terms().d, 0.0);
         assert!(c.theta_ref() > 0.0);
         // A ramp θ = ω t: the filtered derivative converges to ω with time constant T_f.
         let mut c = CascadePid::try_new(cfg).unwrap();
         for k in 0..200 {
             let th = 0.5 * k as f64 * 1e-3;
-            c.control(0.0, 1e-3, &State::new(0.0, th, 0.0, 0.5), &Setpoint::default());
+            c.control(1e-3, &State::new(0.0, th, 0.0, 0.5), &Setpoint::default());
         }
-        assert!((c.d_filtered - 0.5).abs() < 1e-9, "{}", c.d_filtered);
+        assert!((c.state.d_filtered - 0.5).abs() < 1e-9, "{}", c.state.d_filtered);
         // From the measured rate: no previous sample needed, the same filter.
         cfg.derivative = DerivativeSource::MeasuredRate;
         let mut c = CascadePid::try_new(cfg).unwrap();
-        c.control(0.0, 1e-3, &State::new(0.0, 0.0, 0.0, 0.6), &Setpoint::default());
-        assert!((c.d_filtered - 0.6 * 1e-3 / (cfg.derivative_filter + 1e-3)).abs() < 1e-15);
+        c.control(1e-3, &State::new(0.0, 0.0, 0.0, 0.6), &Setpoint::default());
+        assert!((c.state.d_filtered - 0.6 * 1e-3 / (cfg.derivative_filter + 1e-3)).abs() < 1e-15);
         for _ in 0..200 {
-            c.control(0.0, 1e-3, &State::new(0.0, 0.0, 0.0, 0.6), &Setpoint::default());
+            c.control(1e-3, &State::new(0.0, 0.0, 0.0, 0.6), &Setpoint::default());
         }
-        assert!((c.d_filtered - 0.6).abs() < 1e-9, "{}", c.d_filtered);
+        assert!((c.state.d_filtered - 0.6).abs() < 1e-9, "{}", c.state.d_filtered);
     }
 
     #[test]
     fn validation_names_the_field() {
         let ok = PidConfig::<f64>::paper();
-        assert_eq!(PidConfig { kp: 0.0, ..ok }.validate(), Err(ParamError::NonPositive("kp")));
-        assert_eq!(PidConfig { ki: -1.0, ..ok }.validate(), Err(ParamError::Negative("ki")));
+        let out = |field, range| Err(ParamError::OutOfRange { field, range });
+        assert_eq!(PidConfig { kp: 0.0, ..ok }.validate(), out("kp", Range::POSITIVE));
+        assert_eq!(PidConfig { ki: -1.0, ..ok }.validate(), out("ki", Range::NONNEGATIVE));
         assert_eq!(
             PidConfig { tau_max: Some(f64::NAN), ..ok }.validate(),
             Err(ParamError::NonFinite("tau_max"))
         );
         let mut p = ok;
         p.position.theta_max = 2.0;
-        assert_eq!(p.validate().unwrap_err().field(), "pi/2 - theta_max");
+        assert_eq!(p.validate(), out("theta_max", Range::TILT));
+        extern crate std;
+        use std::string::ToString;
+        assert_eq!(p.validate().unwrap_err().to_string(), "`theta_max` must be in (0, pi/2)");
         // Non-finite input gives a finite torque.
         let mut c = CascadePid::try_new(ok).unwrap();
         let s = State::new(f64::NAN, f64::NAN, 0.0, 0.0);
-        assert!(c.control(0.0, 1e-3, &s, &Setpoint::default()).is_finite());
+        assert!(c.control(1e-3, &s, &Setpoint::default()).is_finite());
     }
 }

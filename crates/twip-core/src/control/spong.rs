@@ -16,7 +16,31 @@
 //! J.-J. Slotine and W. Li, "On the adaptive control of robot manipulators", IJRR 6(3), 1987.
 
 use crate::model::regressor_times;
+use crate::validate::{Field, Limit, Range};
 use crate::{Model, ParamError, Pi, Real, Setpoint, State};
+
+/// The settings of [`RobustGains`] and [`AdaptiveBound`] with their allowed ranges (names as in
+/// scenario files).
+pub mod fields {
+    use super::{Field, Range};
+
+    /// Each diagonal entry of `Λ` [1/s], > 0.
+    pub const LAMBDA: Field = Field::new("lambda", Range::POSITIVE);
+    /// Each diagonal entry of `K`, > 0.
+    pub const K: Field = Field::new("k", Range::POSITIVE);
+    /// The uncertainty bound `ρ`, ≥ 0.
+    pub const RHO: Field = Field::new("rho", Range::NONNEGATIVE);
+    /// The boundary-layer width `ε`, > 0.
+    pub const EPS: Field = Field::new("eps", Range::POSITIVE);
+    /// The adaptation gain `γ` of the bound, ≥ 0.
+    pub const GAMMA: Field = Field::new("gamma", Range::NONNEGATIVE);
+    /// The leakage rate [1/s], ≥ 0.
+    pub const LEAK: Field = Field::new("leak", Range::NONNEGATIVE);
+    /// The initial and resting bound `ρ0`, ≥ 0.
+    pub const RHO0: Field = Field::new("rho0", Range::NONNEGATIVE);
+    /// The cap `ρ_max`, ≥ 0 and at least `ρ0` ([`super::AdaptiveBound::rho_max_range`]).
+    pub const RHO_MAX: Field = Field::new("rho_max", Range::NONNEGATIVE);
+}
 
 /// Gains of the robust law: `Λ = diag(lambda)`, `K = diag(k)`, bound `ρ` [parameter units] and
 /// boundary-layer width `ε` [units of `|Yᵀσ|`].
@@ -39,16 +63,12 @@ impl<T: Real> RobustGains<T> {
         Self { lambda: [g, g], k: [g, g], rho: T::of(0.3), eps: T::of(0.5) }
     }
 
-    /// Checks that every gain is finite and > 0 (ρ may be 0).
+    /// Checks that every gain is finite and > 0 (ρ may be 0): the ranges of [`fields`].
     pub fn validate(&self) -> Result<(), ParamError> {
-        ParamError::require_positive(&[
-            ("lambda", self.lambda[0]),
-            ("lambda", self.lambda[1]),
-            ("k", self.k[0]),
-            ("k", self.k[1]),
-            ("eps", self.eps),
-        ])?;
-        ParamError::require_nonnegative(&[("rho", self.rho)])?;
+        fields::LAMBDA.check_all(&self.lambda)?;
+        fields::K.check_all(&self.k)?;
+        fields::EPS.check(self.eps)?;
+        fields::RHO.check(self.rho)?;
         Ok(())
     }
 }
@@ -73,18 +93,21 @@ impl<T: Real> AdaptiveBound<T> {
         Self { gamma: T::one(), leak: T::of(0.1), rho0: T::of(0.3), rho_max: T::one() }
     }
 
-    /// Checks that all fields are finite and non-negative and `ρ0 <= ρ_max`.
+    /// Checks that all fields are finite and non-negative and `ρ0 <= ρ_max` (the ranges of
+    /// [`fields`] and [`rho_max_range`](Self::rho_max_range)).
     pub fn validate(&self) -> Result<(), ParamError> {
-        ParamError::require_nonnegative(&[
-            ("gamma", self.gamma),
-            ("leak", self.leak),
-            ("rho0", self.rho0),
-            ("rho_max", self.rho_max),
-        ])?;
-        if self.rho0 > self.rho_max {
-            return Err(ParamError::Negative("rho_max - rho0"));
-        }
+        fields::GAMMA.check(self.gamma)?;
+        fields::LEAK.check(self.leak)?;
+        fields::RHO0.check(self.rho0)?;
+        fields::RHO_MAX.check(self.rho_max)?;
+        self.rho_max_range().check(fields::RHO_MAX.name, self.rho_max)?;
         Ok(())
+    }
+
+    /// The values `ρ_max` may take with this `ρ0`: `ρ0` or greater.
+    #[must_use]
+    pub fn rho_max_range(&self) -> Range {
+        Range { lo: Some(Limit::inclusive(self.rho0.to_f64()).named("rho0")), hi: None }
     }
 
     /// One update of `ρ̂` over `dt` given `|w|`; never below 0, never above `ρ_max`.

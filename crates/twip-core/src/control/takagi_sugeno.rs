@@ -44,7 +44,19 @@
 
 use super::lqr::feedback_terms;
 use super::write_signals;
-use crate::{Controller, Linearization, Model, ParamError, Real, Setpoint, State};
+use crate::design::{DesignError, LqrWeights};
+use crate::validate::{Field, Range};
+use crate::{Controller, Linearization, Model, ParamError, Real, Setpoint, State, Telemetry};
+
+/// The settings of [`TakagiSugenoConfig`] with their allowed ranges.
+pub mod fields {
+    use super::{Field, Range};
+
+    /// The tilt `θ_m` of the outer rules \[rad\], in (0, π/2).
+    pub const THETA_M: Field = Field::new("theta_m", Range::TILT);
+    /// Each entry of the local gains: any finite number.
+    pub const GAINS: Field = Field::new("gains", Range::FINITE);
+}
 
 /// The membership functions of the three rules.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -120,41 +132,112 @@ pub struct TakagiSugenoConfig<T> {
 }
 
 impl<T: Real> TakagiSugenoConfig<T> {
-    /// Checks `θ_m` and that every gain is finite.
+    /// Checks `θ_m` and that every gain is finite ([`fields`]).
     pub fn validate(&self) -> Result<(), ParamError> {
-        super::pid::positive("theta_m", self.theta_m)?;
-        if self.theta_m >= T::FRAC_PI_2() {
-            return Err(ParamError::NonPositive("pi/2 - theta_m"));
-        }
-        if self.gains.iter().flatten().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ParamError::NonFinite("gains"))
-        }
+        fields::THETA_M.check(self.theta_m)?;
+        self.gains.iter().try_for_each(|k| fields::GAINS.check_all(k))
+    }
+}
+
+/// How [`TakagiSugenoConfig`] is designed: the local LQR weights, the tilt `θ_m` of the outer
+/// rules and the memberships. [`Default`] is the design default (scenario kind
+/// `"takagi_sugeno"`, the firmware): [`LqrWeights::default`], `θ_m = 1 rad`, triangular.
+///
+/// ```
+/// use twip_core::control::takagi_sugeno::{TakagiSugeno, TakagiSugenoDesign};
+/// use twip_core::{Model, Params};
+///
+/// let nominal = Model::try_new(Params::<f64>::paper()).unwrap();
+/// let config = TakagiSugenoDesign::default().config::<f32>(&nominal)?;
+/// assert_eq!(config.theta_m, 1.0);
+/// assert!(TakagiSugeno::try_new(config).is_ok());
+/// # Ok::<(), twip_core::design::DesignError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TakagiSugenoDesign {
+    /// The weights of every local LQR design.
+    pub weights: LqrWeights,
+    /// The tilt of the outer rules `θ_m` \[rad\], in (0, π/2) ([`fields::THETA_M`]).
+    pub theta_m: f64,
+    /// The membership functions.
+    pub membership: Membership,
+}
+
+impl Default for TakagiSugenoDesign {
+    /// `Q = diag(10, 10, 1, 0.1)`, `r = 10`, `θ_m = 1 rad`, triangular memberships.
+    fn default() -> Self {
+        Self { weights: LqrWeights::default(), theta_m: 1.0, membership: Membership::Triangular }
+    }
+}
+
+impl TakagiSugenoDesign {
+    /// The local LQR gain at the rule tilt `theta` \[rad\] on the belief `nominal`.
+    ///
+    /// # Errors
+    /// Those of [`crate::design::lqr`].
+    pub fn local_gain(&self, nominal: &Model<f64>, theta: f64) -> Result<[f64; 4], DesignError> {
+        Ok(self.weights.lqr(&local_model(nominal, theta))?.k)
+    }
+
+    /// The configuration: the local gains at `−θ_m, 0, +θ_m` designed in `f64` on the belief
+    /// `nominal`, in this float type (check it with [`TakagiSugenoConfig::validate`] or
+    /// [`TakagiSugeno::try_new`]).
+    ///
+    /// # Errors
+    /// Those of [`crate::design::lqr`] at the first rule whose design fails.
+    pub fn config<T: Real>(&self, nominal: &Model<f64>) -> Result<TakagiSugenoConfig<T>, DesignError> {
+        let th = self.theta_m;
+        let k = |theta: f64| self.local_gain(nominal, theta).map(|k| k.map(T::of));
+        Ok(TakagiSugenoConfig {
+            theta_m: T::of(th),
+            gains: [k(-th)?, k(0.0)?, k(th)?],
+            membership: self.membership,
+        })
     }
 }
 
 /// Names of the signals [`TakagiSugeno`] reports: the three normalized rule weights.
 pub const SIGNAL_NAMES: [&str; 3] = ["h_neg", "h_zero", "h_pos"];
 
+/// The state of [`TakagiSugeno`]: the last sample's rule weights (the law is static).
+/// [`Default`] is the reset: the weights at the upright, `[0, 1, 0]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TakagiSugenoState<T> {
+    /// The normalized weights `[h_1, h_2, h_3]` of the last sample ([`SIGNAL_NAMES`]).
+    pub weights: [T; 3],
+}
+
+impl<T: Real> Default for TakagiSugenoState<T> {
+    /// The weights at the upright: the rule at 0 alone, `[0, 1, 0]`.
+    fn default() -> Self {
+        Self { weights: [T::zero(), T::one(), T::zero()] }
+    }
+}
+
 /// Parallel distributed compensation on the three-rule T–S model; see the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TakagiSugeno<T> {
     config: TakagiSugenoConfig<T>,
-    last: [T; 3],
+    state: TakagiSugenoState<T>,
 }
 
 impl<T: Real> TakagiSugeno<T> {
     /// The controller with the given settings.
     pub fn try_new(config: TakagiSugenoConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self { config, last: [T::zero(), T::one(), T::zero()] })
+        Ok(Self { config, state: TakagiSugenoState::default() })
     }
 
     /// The settings.
     #[must_use]
     pub fn config(&self) -> &TakagiSugenoConfig<T> {
         &self.config
+    }
+
+    /// The state (what [`Controller::reset`] restores to its default).
+    #[must_use]
+    pub fn state(&self) -> &TakagiSugenoState<T> {
+        &self.state
     }
 
     /// The blended gain `Σ h_i(θ) K_i` at tilt `theta`.
@@ -173,23 +256,25 @@ impl<T: Real> TakagiSugeno<T> {
 
 impl<T: Real> Controller<T> for TakagiSugeno<T> {
     #[inline]
-    fn control(&mut self, _t: T, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
-        self.last = memberships(s.theta, self.config.theta_m, self.config.membership);
+    fn control(&mut self, _dt: T, s: &State<T>, sp: &Setpoint<T>) -> T {
+        self.state.weights = memberships(s.theta, self.config.theta_m, self.config.membership);
         let k = self.gain_at(s.theta);
         let tau = -feedback_terms(&k, s, sp).iter().fold(T::zero(), |a, &t| a + t);
         if tau.is_finite() { tau } else { T::zero() }
     }
 
     fn reset(&mut self) {
-        self.last = [T::zero(), T::one(), T::zero()];
+        self.state = TakagiSugenoState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for TakagiSugeno<T> {
     fn signal_names(&self) -> &'static [&'static str] {
         &SIGNAL_NAMES
     }
 
     fn signals(&self, out: &mut [T]) {
-        write_signals(out, &self.last);
+        write_signals(out, &self.state.weights);
     }
 }
 
@@ -202,12 +287,26 @@ mod tests {
 
     fn config(theta_m: f64, membership: Membership) -> TakagiSugenoConfig<f64> {
         let model = Model::try_new(Params::<f64>::paper()).unwrap();
+        let design = TakagiSugenoDesign { theta_m, membership, ..TakagiSugenoDesign::default() };
+        design.config(&model).unwrap()
+    }
+
+    #[test]
+    fn the_design_is_local_lqr_with_the_default_weights() {
+        let model = Model::try_new(Params::<f64>::paper()).unwrap();
         let q = [[10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]];
         let k = |th: f64| {
             let m = local_model(&model, th);
             lqr(&m.a, &m.b, &q, 10.0).unwrap().k
         };
-        TakagiSugenoConfig { theta_m, gains: [k(-theta_m), k(0.0), k(theta_m)], membership }
+        let want = TakagiSugenoConfig {
+            theta_m: 1.0,
+            gains: [k(-1.0), k(0.0), k(1.0)],
+            membership: Membership::Triangular,
+        };
+        assert_eq!(TakagiSugenoDesign::default().config(&model), Ok(want));
+        let c32 = TakagiSugenoDesign::default().config::<f32>(&model).unwrap();
+        assert_eq!(c32.gains[1], want.gains[1].map(|v| v as f32));
     }
 
     #[test]
@@ -260,7 +359,7 @@ mod tests {
         assert!(cfg.gains[2][1] < cfg.gains[1][1]);
         assert_eq!(
             TakagiSugeno::try_new(TakagiSugenoConfig { theta_m: 2.0, ..cfg }),
-            Err(ParamError::NonPositive("pi/2 - theta_m"))
+            Err(ParamError::OutOfRange { field: "theta_m", range: Range::TILT })
         );
     }
 
@@ -277,7 +376,7 @@ mod tests {
         let mut s = State::new(0.0f32, 0.8, 0.0, 0.0);
         let dt = 1e-3f32;
         for k in 0..4000 {
-            let tau = c.control(k as f32 * dt, dt, &s, &Setpoint::default());
+            let tau = c.control(dt, &s, &Setpoint::default());
             s = rk4_step(&|_t: f32, x: &State<f32>| model.derivative(x, tau), 0.0, &s, dt);
             assert!(s.theta.abs() < 0.9, "fell at step {k}: {s:?}");
         }

@@ -4,6 +4,59 @@ use super::eig::eig4;
 use super::la::{mat, varr, vector};
 use super::riccati::{care, dare};
 use super::{DesignError, Eigenvalues, Mat4, Vec4};
+use crate::Linearization;
+
+/// The weights of an LQR design: `Q = diag(q)` on the state `[x, θ, x', θ']` and `r` on the
+/// torque. [`Default`] is the design default of every LQR-based controller (kinds `"lqr"`,
+/// `"dlqr"`, `"takagi_sugeno"`, `twip lqr`, the firmware): `Q = diag(10, 10, 1, 0.1)`, `r = 10`.
+///
+/// ```
+/// use twip_core::design::LqrWeights;
+/// use twip_core::{Model, Params, linearize};
+///
+/// let w = LqrWeights::default();
+/// assert_eq!((w.q, w.r), ([10.0, 10.0, 1.0, 0.1], 10.0));
+/// let lin = linearize(&Model::try_new(Params::<f64>::paper()).unwrap());
+/// let k = w.lqr(&lin)?.k;
+/// assert!((k[1] + 2.351).abs() < 1e-3, "{k:?}");
+/// # Ok::<(), twip_core::design::DesignError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LqrWeights {
+    /// The diagonal of the state weight `Q` (each entry ≥ 0), state order `[x, θ, x', θ']`.
+    pub q: Vec4,
+    /// The input weight `r` (> 0).
+    pub r: f64,
+}
+
+impl Default for LqrWeights {
+    /// `Q = diag(10, 10, 1, 0.1)`, `r = 10`.
+    fn default() -> Self {
+        Self { q: [10.0, 10.0, 1.0, 0.1], r: 10.0 }
+    }
+}
+
+impl LqrWeights {
+    /// The state weight `Q = diag(q)`.
+    #[must_use]
+    pub fn q_matrix(&self) -> Mat4 {
+        let mut m = [[0.0; 4]; 4];
+        for (i, (row, v)) in m.iter_mut().zip(self.q).enumerate() {
+            if let Some(x) = row.get_mut(i) {
+                *x = v;
+            }
+        }
+        m
+    }
+
+    /// The continuous-time [`lqr`] design with these weights on the linearization `lin`.
+    ///
+    /// # Errors
+    /// Those of [`lqr`].
+    pub fn lqr(&self, lin: &Linearization<f64>) -> Result<LqrDesign, DesignError> {
+        lqr(&lin.a, &lin.b, &self.q_matrix(), self.r)
+    }
+}
 
 /// A state-feedback design `tau = −K s` with its certificate.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -67,8 +67,8 @@ pub use check::{
 pub use discretize::{Discretization, zoh};
 pub use eig::eigenvalues;
 pub use error::DesignError;
-pub use lqr::{LqrDesign, dlqr, lqr};
-pub use place::place;
+pub use lqr::{LqrDesign, LqrWeights, dlqr, lqr};
+pub use place::{DEFAULT_POLES, place};
 pub use riccati::{RiccatiSolution, care, dare};
 
 /// A 4×4 matrix, row-major: `m[i][j]` is row `i`, column `j`.

@@ -5,6 +5,11 @@ use super::check::{krylov, single};
 use super::la::{M4, V4, abs, check_finite, mat, solve, varr, vector};
 use super::{DesignError, Mat4, Vec4};
 
+/// The design default of the pole-placement controllers (kinds `"pole_placement"` and
+/// `"feedback_linearization"`): four real closed-loop poles `-5, -5.5, -6, -6.5` [rad/s], as the
+/// `(re, im)` pairs [`place`] takes.
+pub const DEFAULT_POLES: [(f64, f64); 4] = [(-5.0, 0.0), (-5.5, 0.0), (-6.0, 0.0), (-6.5, 0.0)];
+
 /// Relative tolerance, against the largest pole modulus, for matching conjugate partners.
 const CONJ_TOL: f64 = 1e-10;
 

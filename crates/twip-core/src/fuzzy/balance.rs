@@ -3,7 +3,8 @@
 use super::aggregate::Defuzzifier;
 use super::engine::{Activation, Mamdani};
 use super::partition::normalize;
-use crate::{Controller, ParamError, Real, Setpoint, State};
+use crate::validate::{Field, Range};
+use crate::{Controller, ParamError, Real, Setpoint, State, Telemetry};
 
 /// Settings of [`FuzzyBalance`]: the scale factors `E`, `DE`, `U` and the defuzzifier.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,22 +31,29 @@ impl<T: Real> Default for FuzzyBalanceConfig<T> {
     }
 }
 
+/// The settings of [`FuzzyBalanceConfig`] with their allowed ranges.
+pub mod fields {
+    use super::{Field, Range};
+
+    /// `E` \[rad\], > 0.
+    pub const E_SCALE: Field = Field::new("e_scale", Range::POSITIVE);
+    /// `DE` \[rad/s\], > 0.
+    pub const DE_SCALE: Field = Field::new("de_scale", Range::POSITIVE);
+    /// `U` \[N·m\], > 0.
+    pub const U_SCALE: Field = Field::new("u_scale", Range::POSITIVE);
+}
+
 impl<T: Real> FuzzyBalanceConfig<T> {
     /// The names of the scale fields, as used in errors and scenario files.
-    pub const SCALE_NAMES: [&'static str; 3] = ["e_scale", "de_scale", "u_scale"];
+    pub const SCALE_NAMES: [&'static str; 3] =
+        [fields::E_SCALE.name, fields::DE_SCALE.name, fields::U_SCALE.name];
 
-    /// Checks that every scale factor is finite and strictly positive; the error names the
-    /// first bad field.
+    /// Checks that every scale factor is finite and strictly positive ([`fields`]); the error
+    /// names the first bad field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let values = [self.e_scale, self.de_scale, self.u_scale];
-        for (name, v) in Self::SCALE_NAMES.iter().zip(values) {
-            if !v.is_finite() {
-                return Err(ParamError::NonFinite(name));
-            }
-            if v <= T::zero() {
-                return Err(ParamError::NonPositive(name));
-            }
-        }
+        fields::E_SCALE.check(self.e_scale)?;
+        fields::DE_SCALE.check(self.de_scale)?;
+        fields::U_SCALE.check(self.u_scale)?;
         Ok(())
     }
 }
@@ -82,34 +90,33 @@ pub struct FuzzyEval<T> {
     pub activation: Activation<T>,
 }
 
-/// Names of the signals [`FuzzyBalance`] reports through [`Controller::signals`]:
+/// Names of the signals [`FuzzyBalance`] reports through [`Telemetry::signals`]:
 /// the normalized inputs and output, then the four candidate firing strengths, strongest first.
 pub const SIGNAL_NAMES: [&str; 7] = ["e_n", "de_n", "u_n", "w1", "w2", "w3", "w4"];
 
-/// The paper's fuzzy balance controller: Table 1 on five sets, scaled by `E`, `DE`, `U`.
+/// The scaled Table 1 law without state: `tau = U F(clamp(e / E), clamp(de / DE))`.
 ///
-/// `e = theta - theta_ref`, `de = theta_dot - theta_dot_ref`, `e_n = clamp(e / E)`,
-/// `de_n = clamp(de / DE)`, `tau = U F(e_n, de_n)`. A NaN error is treated as 0 after
-/// normalization, so the torque is always finite.
+/// What [`FuzzyBalance`] evaluates, and what the controllers that contain a fuzzy term (the
+/// cascade, PD + fuzzy, the literal law's additive mode) hold: the settings and the engine, both
+/// fixed once built. A NaN error is treated as 0 after normalization, so the torque is always
+/// finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FuzzyBalance<T> {
+pub struct FuzzyBalanceLaw<T> {
     config: FuzzyBalanceConfig<T>,
     engine: Mamdani<T, 5>,
-    /// The last sample's output; `None` before the first sample and after a reset.
-    last: Option<FuzzyOutput<T>>,
 }
 
-impl<T: Real> FuzzyBalance<T> {
-    /// A controller with the given settings; fails if a scale factor is not finite and > 0.
+impl<T: Real> FuzzyBalanceLaw<T> {
+    /// The law with the given settings; fails if a scale factor is not finite and > 0.
     pub fn try_new(config: FuzzyBalanceConfig<T>) -> Result<Self, ParamError> {
         config.validate()?;
-        Ok(Self { config, engine: Mamdani::table1(), last: None })
+        Ok(Self { config, engine: Mamdani::table1() })
     }
 
-    /// The paper's controller with the default settings of [`FuzzyBalanceConfig`].
+    /// The paper's law with the default settings of [`FuzzyBalanceConfig`].
     #[must_use]
     pub fn paper() -> Self {
-        Self { config: FuzzyBalanceConfig::default(), engine: Mamdani::table1(), last: None }
+        Self { config: FuzzyBalanceConfig::default(), engine: Mamdani::table1() }
     }
 
     /// The settings.
@@ -174,27 +181,124 @@ impl<T: Real> FuzzyBalance<T> {
     pub fn evaluate(&self, e: T, de: T) -> FuzzyEval<T> {
         self.expand(&self.output(e, de))
     }
+}
+
+/// The state of [`FuzzyBalance`]: the last sample's output. `Default` (no sample yet) is the reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FuzzyBalanceState<T> {
+    /// The last sample's output; `None` before the first sample and after a reset.
+    pub last: Option<FuzzyOutput<T>>,
+}
+
+/// The paper's fuzzy balance controller: Table 1 on five sets, scaled by `E`, `DE`, `U`.
+///
+/// `e = theta - theta_ref`, `de = theta_dot - theta_dot_ref`, `e_n = clamp(e / E)`,
+/// `de_n = clamp(de / DE)`, `tau = U F(e_n, de_n)`. A NaN error is treated as 0 after
+/// normalization, so the torque is always finite. The law is a [`FuzzyBalanceLaw`]; the
+/// evaluation methods below are its own.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzyBalance<T> {
+    law: FuzzyBalanceLaw<T>,
+    state: FuzzyBalanceState<T>,
+}
+
+impl<T: Real> FuzzyBalance<T> {
+    /// A controller with the given settings; fails if a scale factor is not finite and > 0.
+    pub fn try_new(config: FuzzyBalanceConfig<T>) -> Result<Self, ParamError> {
+        Ok(Self { law: FuzzyBalanceLaw::try_new(config)?, state: FuzzyBalanceState::default() })
+    }
+
+    /// The paper's controller with the default settings of [`FuzzyBalanceConfig`].
+    #[must_use]
+    pub fn paper() -> Self {
+        Self { law: FuzzyBalanceLaw::paper(), state: FuzzyBalanceState::default() }
+    }
+
+    /// The law (settings and engine).
+    #[must_use]
+    pub fn law(&self) -> &FuzzyBalanceLaw<T> {
+        &self.law
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn config(&self) -> &FuzzyBalanceConfig<T> {
+        self.law.config()
+    }
+
+    /// The state (what [`Controller::reset`] clears).
+    #[must_use]
+    pub fn state(&self) -> &FuzzyBalanceState<T> {
+        &self.state
+    }
+
+    /// The underlying Table 1 engine (normalized units).
+    #[must_use]
+    pub fn engine(&self) -> &Mamdani<T, 5> {
+        self.law.engine()
+    }
+
+    /// [`FuzzyBalanceLaw::normalize`].
+    #[must_use]
+    pub fn normalize(&self, e: T, de: T) -> (T, T) {
+        self.law.normalize(e, de)
+    }
+
+    /// [`FuzzyBalanceLaw::torque`].
+    #[inline]
+    #[must_use]
+    pub fn torque(&self, e: T, de: T) -> T {
+        self.law.torque(e, de)
+    }
+
+    /// [`FuzzyBalanceLaw::torque_tracking`].
+    #[must_use]
+    pub fn torque_tracking(&self, theta: T, theta_dot: T, theta_ref: T, theta_dot_ref: T) -> T {
+        self.law.torque_tracking(theta, theta_dot, theta_ref, theta_dot_ref)
+    }
+
+    /// [`FuzzyBalanceLaw::output`].
+    #[inline]
+    #[must_use]
+    pub fn output(&self, e: T, de: T) -> FuzzyOutput<T> {
+        self.law.output(e, de)
+    }
+
+    /// [`FuzzyBalanceLaw::expand`].
+    #[must_use]
+    pub fn expand(&self, out: &FuzzyOutput<T>) -> FuzzyEval<T> {
+        self.law.expand(out)
+    }
+
+    /// [`FuzzyBalanceLaw::evaluate`].
+    #[must_use]
+    pub fn evaluate(&self, e: T, de: T) -> FuzzyEval<T> {
+        self.law.evaluate(e, de)
+    }
 
     /// The evaluation of the last [`Controller::control`] call (zeros after a reset; the
     /// activation is recomputed from the stored normalized inputs).
     #[must_use]
     pub fn last(&self) -> FuzzyEval<T> {
-        self.last.map_or_else(FuzzyEval::default, |out| self.expand(&out))
+        self.state.last.map_or_else(FuzzyEval::default, |out| self.law.expand(&out))
     }
 }
 
-/// Balance only: `theta_ref = 0`, `theta_dot_ref = 0`; the position setpoint is ignored.
+/// Balance only: `theta_ref = 0`, `theta_dot_ref = 0`; the position setpoint and the sample
+/// period are not used.
 impl<T: Real> Controller<T> for FuzzyBalance<T> {
-    fn control(&mut self, _t: T, _dt: T, state: &State<T>, _setpoint: &Setpoint<T>) -> T {
-        let out = self.output(state.theta, state.theta_dot);
-        self.last = Some(out);
+    fn control(&mut self, _dt: T, state: &State<T>, _setpoint: &Setpoint<T>) -> T {
+        let out = self.law.output(state.theta, state.theta_dot);
+        self.state.last = Some(out);
         out.tau
     }
 
     fn reset(&mut self) {
-        self.last = None;
+        self.state = FuzzyBalanceState::default();
     }
+}
 
+impl<T: Real> Telemetry<T> for FuzzyBalance<T> {
     fn signal_names(&self) -> &'static [&'static str] {
         &SIGNAL_NAMES
     }

@@ -94,7 +94,10 @@ mod engine;
 mod partition;
 
 pub use aggregate::{Aggregate, Defuzzifier};
-pub use balance::{FuzzyBalance, FuzzyBalanceConfig, FuzzyEval, FuzzyOutput, SIGNAL_NAMES};
+pub use balance::{
+    FuzzyBalance, FuzzyBalanceConfig, FuzzyBalanceLaw, FuzzyBalanceState, FuzzyEval, FuzzyOutput,
+    SIGNAL_NAMES, fields,
+};
 pub use engine::{Activation, Firing, Mamdani, RuleError};
 pub use partition::{Fuzzified, Partition, normalize};
 

@@ -45,7 +45,7 @@ fn main() -> ! {
         // Every DT seconds:
         let t = k as f32 * DT;
         let state = read_state();
-        let tau = controller.control(t, DT, &state, &reference.at(t));
+        let tau = controller.control(DT, &state, &reference.at(t));
         if !tau.is_finite() {
             fail("non-finite torque\n");
         }
