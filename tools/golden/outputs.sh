@@ -4,18 +4,22 @@
 # and prints one `sha256  path` line per result file (CSV, JSON, TOML, Markdown tables). Two builds
 # produce the same results when their manifests are equal:
 #
-#   tools/golden/outputs.sh OLD_TWIP /tmp/g-old > /tmp/old.txt
+#   tools/golden/outputs.sh OLD_TWIP /tmp/g-old > /tmp/old.txt   (results kept in /tmp/g-old)
 #   tools/golden/outputs.sh NEW_TWIP /tmp/g-new > /tmp/new.txt
 #   diff /tmp/old.txt /tmp/new.txt && echo identical
 #
 # Figures (PNG/SVG/GIF) are listed in a second section: their subtitles and styling may change on
 # purpose, so a difference there is reported but judged by eye.
 set -euo pipefail
-twip=$(realpath "$1")
-out=$2
+dest=$2
 here=$(cd "$(dirname "$0")/../.." && pwd)
-rm -rf "$out"
-mkdir -p "$out"
+# Summaries record the command line, so every build runs as `twip` from PATH into the same folder.
+out=/tmp/twip-golden
+rm -rf "$out" "$dest"
+mkdir -p "$out/.bin"
+cp "$1" "$out/.bin/twip"
+export PATH="$out/.bin:$PATH"
+twip=twip
 cd "$here"
 
 run() { "$twip" "$@" >/dev/null 2>&1 || echo "exit $? for: $*" >>"$out/failures.txt"; }
@@ -45,7 +49,7 @@ for k in lqr dlqr pole_placement pid pd_fuzzy feedback_linearization takagi_suge
     "${vary5[@]}" --no-plots --set simulation.duration=12 --out "$out/sweep/$k"
 done
 run sweep scenarios/fig4.toml --runs 40 --seed 3 --vary 'initial.theta=normal(0,0.1)' \
-  --vary 'controller.nominal.body_mass=pct(20)' --vary 'controller.k=uniform(10,40)' \
+  --vary 'controller.nominal.body_mass=pct(20)' --vary 'controller.time_scale=uniform(10,40)' \
   --vary 'seed=list(1,2,3)' --set simulation.duration=10 --no-plots --out "$out/sweep/mixed"
 run sweep scenarios/effect-sensors.toml --runs 30 --seed 2 --vary 'plant.body_mass=pct(30)' \
   --vary 'seed=list(4,5)' --no-plots --out "$out/sweep/sensors"
@@ -64,3 +68,5 @@ find . -type f \( -name '*.csv' -o -name '*.json' -o -name '*.toml' -o -name '*.
   LC_ALL=C sort | xargs sha256sum
 echo "# figures"
 find . -type f \( -name '*.png' -o -name '*.svg' -o -name '*.gif' \) | LC_ALL=C sort | xargs -r sha256sum
+cd /
+mv "$out" "$dest"

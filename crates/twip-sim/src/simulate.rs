@@ -1,9 +1,9 @@
 //! The sampled-data loop: a controller sampled every `control_period`, its command held
 //! (zero-order hold) across integrator steps of size `dt`, like firmware on a real robot.
 
-use crate::controllers::SimController;
 use crate::effects::sensors::SensorState;
 use crate::effects::{Actuator, Event, NoiseSource, generator};
+use crate::kinds::SimController;
 use crate::lyapunov::{self, LyapunovMonitor};
 use crate::metrics::{Metrics, Summary};
 use crate::plant::{Actuation, Command, Plant};
