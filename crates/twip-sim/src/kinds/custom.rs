@@ -8,12 +8,14 @@
 //! use std::sync::Arc;
 //! use twip_sim::kinds::custom::{CustomKind, CustomSettings, DynController};
 //! use twip_sim::kinds::{ControllerConfig, KindCx, KindEntry, Registry};
-//! use twip_core::{Controller, ParamError, Params, Setpoint, State};
+//! use twip_sim::kinds::SimController;
+//! use twip_core::{ParamError, Params, Setpoint, State, Telemetry};
 //!
 //! /// `τ = −k θ − d θ̇`: balance only.
 //! #[derive(Debug)]
 //! struct Pd { k: f64, d: f64 }
-//! impl Controller<f64> for Pd {
+//! impl Telemetry<f64> for Pd {}
+//! impl SimController for Pd {
 //!     fn control(&mut self, _t: f64, _dt: f64, s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
 //!         -(self.k * s.theta + self.d * s.theta_dot)
 //!     }
@@ -48,14 +50,15 @@
 //! assert!(!twip_sim::run_scenario(&sc, false).unwrap().summary.fell);
 //! ```
 
+use super::SimController;
 use std::fmt::Debug;
 use std::sync::Arc;
-use twip_core::{Controller, ParamError, Params};
+use twip_core::{ParamError, Params, Telemetry};
 
 /// A controller behind a trait object.
-pub trait DynController: Controller<f64> + Debug + Send {}
+pub trait DynController: SimController + Debug + Send {}
 
-impl<C: Controller<f64> + Debug + Send> DynController for C {}
+impl<C: SimController + Debug + Send> DynController for C {}
 
 /// What a custom kind's validated settings provide (the same as [`super::Kind`], object-safe).
 pub trait CustomKind: Debug + Send + Sync {
@@ -111,13 +114,7 @@ impl PartialEq for CustomSettings {
     }
 }
 
-impl Controller<f64> for Box<dyn DynController> {
-    fn control(&mut self, t: f64, dt: f64, s: &twip_core::State<f64>, sp: &twip_core::Setpoint<f64>) -> f64 {
-        (**self).control(t, dt, s, sp)
-    }
-    fn reset(&mut self) {
-        (**self).reset();
-    }
+impl Telemetry<f64> for Box<dyn DynController> {
     fn theta_ref(&self) -> f64 {
         (**self).theta_ref()
     }
@@ -126,6 +123,15 @@ impl Controller<f64> for Box<dyn DynController> {
     }
     fn signals(&self, out: &mut [f64]) {
         (**self).signals(out);
+    }
+}
+
+impl SimController for Box<dyn DynController> {
+    fn control(&mut self, t: f64, dt: f64, s: &twip_core::State<f64>, sp: &twip_core::Setpoint<f64>) -> f64 {
+        (**self).control(t, dt, s, sp)
+    }
+    fn reset(&mut self) {
+        (**self).reset();
     }
     fn generalized_force(&self) -> Option<[f64; 2]> {
         (**self).generalized_force()

@@ -30,6 +30,7 @@ mod open_loop;
 mod pd_fuzzy;
 mod pid;
 mod robust;
+mod sim;
 mod state_feedback;
 mod takagi_sugeno;
 
@@ -41,6 +42,7 @@ pub use open_loop::{OpenLoop, OpenLoopSettings, TorqueSpec};
 pub use pd_fuzzy::PdFuzzySettings;
 pub use pid::PidSettings;
 pub use robust::RobustSettings;
+pub use sim::SimController;
 pub use state_feedback::{StateFeedbackDesign, StateFeedbackSettings};
 pub use takagi_sugeno::TakagiSugenoSettings;
 
@@ -49,7 +51,7 @@ use crate::scenario::ScenarioError;
 use crate::scenario::validate::Context;
 use serde::Deserialize;
 use std::borrow::Cow;
-use twip_core::{Controller, ParamError, Params, Setpoint, State};
+use twip_core::{ParamError, Params, Setpoint, State, Telemetry};
 
 /// The controller used when `[controller]` is absent or has no `kind`: the paper's cascade.
 pub const DEFAULT_CONTROLLER: &str = "adaptive_robust_fuzzy";
@@ -207,7 +209,7 @@ impl Registry {
 /// What a built-in kind's validated settings provide.
 pub trait Kind {
     /// The controller the settings build.
-    type Controller: Controller<f64>;
+    type Controller: SimController;
     /// The scenario's `kind` string.
     fn kind(&self) -> &'static str;
     /// Builds a fresh controller (the settings were validated at load time).
@@ -330,14 +332,7 @@ impl ControllerConfig {
     }
 }
 
-impl Controller<f64> for AnyController {
-    #[inline]
-    fn control(&mut self, t: f64, dt: f64, s: &State<f64>, sp: &Setpoint<f64>) -> f64 {
-        forward!(self, c => c.control(t, dt, s, sp))
-    }
-    fn reset(&mut self) {
-        forward!(self, c => c.reset())
-    }
+impl Telemetry<f64> for AnyController {
     fn theta_ref(&self) -> f64 {
         forward!(self, c => c.theta_ref())
     }
@@ -347,8 +342,18 @@ impl Controller<f64> for AnyController {
     fn signals(&self, out: &mut [f64]) {
         forward!(self, c => c.signals(out))
     }
+}
+
+impl SimController for AnyController {
+    #[inline]
+    fn control(&mut self, t: f64, dt: f64, s: &State<f64>, sp: &Setpoint<f64>) -> f64 {
+        forward!(self, c => SimController::control(c, t, dt, s, sp))
+    }
+    fn reset(&mut self) {
+        forward!(self, c => SimController::reset(c))
+    }
     fn generalized_force(&self) -> Option<[f64; 2]> {
-        forward!(self, c => c.generalized_force())
+        forward!(self, c => SimController::generalized_force(c))
     }
 }
 
@@ -483,7 +488,8 @@ mod tests {
     fn a_kind_from_outside_is_one_registry_entry() {
         #[derive(Debug)]
         struct Hold;
-        impl Controller<f64> for Hold {
+        impl Telemetry<f64> for Hold {}
+        impl SimController for Hold {
             fn control(&mut self, _t: f64, _dt: f64, s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
                 -(2.0 * s.theta + 0.2 * s.theta_dot)
             }
