@@ -7,16 +7,10 @@ use crate::scenario::validate::{Context, params};
 use serde::Deserialize;
 use twip_core::control::pid::TiltReference;
 use twip_core::control::spong::AdaptiveBound;
-use twip_core::design::{DesignError, Mat4};
+use twip_core::design::{DEFAULT_POLES, DesignError, LqrWeights, Mat4};
 use twip_core::fuzzy::{Defuzzifier, FuzzyBalanceConfig};
+use twip_core::validate::Range;
 use twip_core::{Model, Params};
-
-/// Default diagonal of the LQR state weight `Q` (state order `[x, θ, x', θ']`).
-pub const DEFAULT_Q: [f64; 4] = [10.0, 10.0, 1.0, 0.1];
-/// Default LQR input weight `r`.
-pub const DEFAULT_R: f64 = 10.0;
-/// Default closed-loop poles of `"pole_placement"` and `"feedback_linearization"` [rad/s].
-pub const DEFAULT_POLES: [f64; 4] = [-5.0, -5.5, -6.0, -6.5];
 
 /// `"a", "b"`: a list of allowed values for a message.
 pub(crate) fn quoted(items: &[&str]) -> String {
@@ -228,13 +222,19 @@ pub(crate) fn adapt(
     }))
 }
 
-/// A largest tilt reference: in (0, π/2) rad.
+/// A tilt limit `controller.<name>` in (0, π/2) rad (the core's `Range::TILT`).
+pub(crate) fn tilt(
+    ctx: &Context<'_>,
+    name: &str,
+    v: Option<f64>,
+    default: f64,
+) -> Result<f64, ScenarioError> {
+    ctx.ranged(&format!("controller.{name}"), v, default, Range::TILT)
+}
+
+/// A largest tilt reference `controller.theta_max`.
 pub(crate) fn theta_max(ctx: &Context<'_>, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
-    let theta_max = ctx.positive("controller.theta_max", v, default)?;
-    if theta_max >= core::f64::consts::FRAC_PI_2 {
-        return Err(ctx.err("controller.theta_max", format!("must be in (0, pi/2) rad (got {theta_max})")));
-    }
-    Ok(theta_max)
+    tilt(ctx, "theta_max", v, default)
 }
 
 /// The outer position loop of `"pid"` and `"pd_fuzzy"`.
@@ -269,7 +269,7 @@ pub(crate) fn design_error(ctx: &Context<'_>, e: DesignError) -> ScenarioError {
 /// `q`: the diagonal of `Q`, four finite entries ≥ 0 (the validated diagonal and the matrix).
 pub(crate) fn weight(ctx: &Context<'_>, q: Option<&[f64]>) -> Result<([f64; 4], Mat4), ScenarioError> {
     let d = match q {
-        None => DEFAULT_Q,
+        None => LqrWeights::default().q,
         Some(v) => <[f64; 4]>::try_from(v).map_err(|_| {
             ctx.err(
                 "controller.q",
@@ -297,7 +297,7 @@ pub(crate) fn weight(ctx: &Context<'_>, q: Option<&[f64]>) -> Result<([f64; 4], 
 /// `poles`: four numbers or `[re, im]` pairs.
 pub(crate) fn poles(ctx: &Context<'_>, v: Option<&[toml::Value]>) -> Result<[(f64, f64); 4], ScenarioError> {
     let Some(v) = v else {
-        return Ok(DEFAULT_POLES.map(|p| (p, 0.0)));
+        return Ok(DEFAULT_POLES);
     };
     let bad = |what: String| {
         ctx.err(

@@ -5,11 +5,8 @@ use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::ParamsSpec;
 use serde::Deserialize;
-use twip_core::control::pid::{AntiWindup, CascadePid, DerivativeSource, PidConfig};
+use twip_core::control::pid::{AntiWindup, CascadePid, DEFAULT_TRACKING_TIME, DerivativeSource, PidConfig};
 use twip_core::{ParamError, Params};
-
-/// Default back-calculation tracking time of `"pid"` \[s\].
-pub const DEFAULT_TRACKING_TIME: f64 = 0.05;
 
 const KEYS: [KeyDoc; 12] = [
     key("kp", "1.5", "tilt proportional gain [N·m/rad]", true),

@@ -1,13 +1,13 @@
 //! `"lqr"`, `"dlqr"` and `"pole_placement"`: linear state feedback `τ = −K (s − s_ref)`, `K`
 //! designed at load time on the belief's linearization at the upright.
 
-use super::common::{DEFAULT_R, design_error, key, model, n, nominal, poles, poles_subtitle, weight};
+use super::common::{design_error, key, model, n, nominal, poles, poles_subtitle, weight};
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::ParamsSpec;
 use serde::Deserialize;
 use twip_core::control::lqr::{StateFeedback, StateFeedbackConfig};
-use twip_core::design;
+use twip_core::design::{self, LqrWeights};
 use twip_core::{ParamError, Params, linearize};
 
 const LQR_KEYS: [KeyDoc; 3] = [
@@ -123,7 +123,7 @@ fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig,
     let spec: LqrSpec = cx.spec(table)?;
     let nominal = nominal(ctx, spec.nominal.as_ref())?;
     let (q_diag, q) = weight(ctx, spec.q.as_deref())?;
-    let r = ctx.positive("controller.r", spec.r, DEFAULT_R)?;
+    let r = ctx.positive("controller.r", spec.r, LqrWeights::default().r)?;
     let lin = linearize(&model(ctx, nominal)?);
     let design = if cx.kind == DLQR.name {
         let d = design::zoh(&lin.a, &lin.b, cx.control_period)

@@ -1,17 +1,16 @@
 //! `"takagi_sugeno"`: a Takagi–Sugeno model (local linearizations at `0, ±θ_m`) with parallel
 //! distributed compensation (one LQR gain per rule, blended by the memberships).
 
-use super::common::{DEFAULT_R, key, model, n, nominal, weight};
+use super::common::{key, model, n, nominal, tilt, weight};
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::ParamsSpec;
 use serde::Deserialize;
-use twip_core::control::takagi_sugeno::{Membership, TakagiSugeno, TakagiSugenoConfig, local_model};
+use twip_core::control::takagi_sugeno::{
+    Membership, TakagiSugeno, TakagiSugenoConfig, TakagiSugenoDesign, local_model,
+};
 use twip_core::design;
 use twip_core::{ParamError, Params};
-
-/// Default tilt of the outer Takagi–Sugeno rules \[rad\].
-pub const DEFAULT_THETA_M: f64 = 1.0;
 
 const KEYS: [KeyDoc; 5] = [
     key("q", "[10, 10, 1, 0.1]", "diagonal of Q of every local LQR design", false),
@@ -65,11 +64,9 @@ fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig,
     let spec: TakagiSugenoSpec = cx.spec(table)?;
     let nominal = nominal(ctx, spec.nominal.as_ref())?;
     let (q_diag, q) = weight(ctx, spec.q.as_deref())?;
-    let r = ctx.positive("controller.r", spec.r, DEFAULT_R)?;
-    let theta_m = ctx.positive("controller.theta_m", spec.theta_m, DEFAULT_THETA_M)?;
-    if theta_m >= core::f64::consts::FRAC_PI_2 {
-        return Err(ctx.err("controller.theta_m", format!("must be in (0, pi/2) rad (got {theta_m})")));
-    }
+    let defaults = TakagiSugenoDesign::default();
+    let r = ctx.positive("controller.r", spec.r, defaults.weights.r)?;
+    let theta_m = tilt(ctx, "theta_m", spec.theta_m, defaults.theta_m)?;
     let membership = match ctx.choice(
         "controller.membership",
         spec.membership.as_deref(),

@@ -10,6 +10,7 @@ use crate::plant::Actuation;
 use crate::simulate::SimConfig;
 use std::path::PathBuf;
 use twip_core::params::PARAM_NAMES;
+use twip_core::validate::Range;
 use twip_core::{Integrator, Params, Reference, ReferenceKind, State};
 
 /// Largest number of integrator steps a scenario may ask for (guards against accidental hangs).
@@ -46,27 +47,38 @@ impl Context<'_> {
         e
     }
 
-    pub(crate) fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    /// `v` (or `default`), which must be in `range` (the core's description of the allowed
+    /// values, the same one the core's configs check); the message says what is allowed.
+    pub(crate) fn ranged(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+        range: Range,
+    ) -> Result<f64, ScenarioError> {
         let v = v.unwrap_or(default);
-        if v.is_finite() { Ok(v) } else { Err(self.err(key, format!("must be a finite number (got {v})"))) }
+        if range.contains(v) {
+            return Ok(v);
+        }
+        let allowed = match (range.lo, range.hi) {
+            (None, None) => "a finite number".to_string(),
+            (Some(lo), None) if lo.inclusive => format!("a finite number, {lo} or greater"),
+            (Some(_), None) | (None, Some(_)) => format!("a finite number {range}"),
+            (Some(_), Some(_)) => range.to_string(),
+        };
+        Err(self.err(key, format!("must be {allowed} (got {v})")))
+    }
+
+    pub(crate) fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+        self.ranged(key, v, default, Range::FINITE)
     }
 
     pub(crate) fn nonnegative(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
-        let v = self.finite(key, v, default)?;
-        if v >= 0.0 {
-            Ok(v)
-        } else {
-            Err(self.err(key, format!("must be a finite number, 0 or greater (got {v})")))
-        }
+        self.ranged(key, v, default, Range::NONNEGATIVE)
     }
 
     pub(crate) fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
-        let v = self.finite(key, v, default)?;
-        if v > 0.0 {
-            Ok(v)
-        } else {
-            Err(self.err(key, format!("must be a finite number greater than 0 (got {v})")))
-        }
+        self.ranged(key, v, default, Range::POSITIVE)
     }
 
     pub(crate) fn choice<'s>(
