@@ -12,8 +12,9 @@
 
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
 use std::hint::black_box;
+use twip_core::arith::Arith;
 use twip_core::integrate::{Dopri5Config, dopri5_advance, euler_step, rk4_step};
-use twip_core::lanes::{Arith, F64x2, ModelX2};
+use twip_core::lanes::{F64x2, ModelX2};
 use twip_core::{Model, Params, Real, State};
 
 /// Number of pre-generated inputs (a power of two: the index wraps with a mask).

@@ -20,9 +20,10 @@
 
 use std::hint::black_box;
 use std::time::Instant;
+use twip_core::arith::Arith;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
 use twip_core::integrate::rk4_step;
-use twip_core::lanes::{Arith, F64x2, ModelX2};
+use twip_core::lanes::{F64x2, ModelX2};
 use twip_core::{Controller, Model, Params, Reference, State};
 
 /// Median of 9 timings of `f`, each divided by `per` [ns].

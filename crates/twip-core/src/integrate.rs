@@ -4,7 +4,7 @@
 //! They live in the core (not in the simulator) so that firmware running an on-target closed loop
 //! integrates with exactly the same code. The steppers own neither the system nor a result buffer.
 
-use crate::lanes::Arith;
+use crate::arith::Arith;
 use crate::{Real, State};
 
 /// A continuous-time system `s_dot = f(t, s)`: a pure function of time and state.
@@ -41,42 +41,6 @@ pub fn rk4_step<T: Arith, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> St
     let k3 = sys.derivative(t + half * h, &(*s + k2 * (half * h)));
     let k4 = sys.derivative(t + h, &(*s + k3 * h));
     *s + (k1 + (k2 + k3) * T::splat(2.0) + k4) * (h / T::splat(6.0))
-}
-
-/// Two independent RK4 steps of size `h`, `a` from `(ta, sa)` and `b` from `(tb, sb)`, computed
-/// stage by stage together: each result is bit for bit the [`rk4_step`] of its system, but the
-/// two dependency chains interleave, which a core executes faster than one chain after the
-/// other (Monte Carlo sweeps advance runs in pairs; `docs/PERFORMANCE.md`).
-///
-/// ```
-/// use twip_core::integrate::{rk4_step, rk4_step_pair};
-/// use twip_core::State;
-/// let f = |_t: f64, s: &State<f64>| State::new(s.x_dot, s.theta_dot, -s.x, -s.theta);
-/// let g = |_t: f64, s: &State<f64>| State::new(s.x_dot, s.theta_dot, 0.0, 1.0);
-/// let (sa, sb) = (State::new(1.0, 0.1, 0.0, 0.0), State::new(0.0, 0.0, 2.0, 0.0));
-/// let (ra, rb) = rk4_step_pair((&f, 0.0, &sa), (&g, 0.5, &sb), 1e-3);
-/// assert_eq!((ra, rb), (rk4_step(&f, 0.0, &sa, 1e-3), rk4_step(&g, 0.5, &sb, 1e-3)));
-/// ```
-#[must_use]
-#[inline]
-pub fn rk4_step_pair<T: Real, A: System<T>, B: System<T>>(
-    (a, ta, sa): (&A, T, &State<T>),
-    (b, tb, sb): (&B, T, &State<T>),
-    h: T,
-) -> (State<T>, State<T>) {
-    let half = T::of(0.5);
-    let k1a = a.derivative(ta, sa);
-    let k1b = b.derivative(tb, sb);
-    let k2a = a.derivative(ta + half * h, &(*sa + k1a * (half * h)));
-    let k2b = b.derivative(tb + half * h, &(*sb + k1b * (half * h)));
-    let k3a = a.derivative(ta + half * h, &(*sa + k2a * (half * h)));
-    let k3b = b.derivative(tb + half * h, &(*sb + k2b * (half * h)));
-    let k4a = a.derivative(ta + h, &(*sa + k3a * h));
-    let k4b = b.derivative(tb + h, &(*sb + k3b * h));
-    (
-        *sa + (k1a + (k2a + k3a) * T::of(2.0) + k4a) * (h / T::of(6.0)),
-        *sb + (k1b + (k2b + k3b) * T::of(2.0) + k4b) * (h / T::of(6.0)),
-    )
 }
 
 /// One semi-implicit Euler step: `v += h a(t, x, v)`, then `x += h v_new`.

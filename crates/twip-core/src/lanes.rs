@@ -1,14 +1,16 @@
-//! Arithmetic shared by scalars and two-lane vectors, so one kernel serves one run or two.
+//! Two runs at once: the core's half of the simulator's speed machinery.
 //!
-//! Monte Carlo sweeps advance two independent runs together. [`F64x2`] holds one value of each
-//! run; its operations are lane-wise IEEE operations (what SSE2 `addpd`, `mulpd`, `divpd` compute),
-//! so a kernel written once over [`Arith`] gives, per lane, bit for bit the scalar result, and
-//! the optimizer can compute both lanes with one vector instruction per operation (how well it
-//! does is measured in `docs/PERFORMANCE.md`: a two-run RK4 step costs about 1.6 scalar ones
-//! rather than 1).
-//! The plant's accelerations
-//! ([`crate::Model`]), the sine/cosine polynomials ([`crate::trig`]) and the RK4 step
-//! ([`crate::integrate::rk4_step`]) are such kernels.
+//! Monte Carlo sweeps advance two independent runs together (`twip_sim::batch`). [`F64x2`] holds
+//! one value of each run; its operations are lane-wise IEEE operations (what SSE2 `addpd`, `mulpd`,
+//! `divpd` compute), so a kernel written once over [`Arith`] gives, per lane, bit for bit the
+//! scalar result, and the optimizer can compute both lanes with one vector instruction per
+//! operation (how well it does is measured in `docs/PERFORMANCE.md`: a two-run RK4 step costs
+//! about 1.6 scalar ones rather than 1). The plant's accelerations ([`crate::Model`]), the
+//! sine/cosine polynomials ([`crate::trig`]) and the RK4 step ([`crate::integrate::rk4_step`]) are
+//! such kernels: [`ModelX2`] is two bare plants in lanes, [`sin_cos_f64x2`] the polynomials of two
+//! tilts. For plants that are not bare, [`rk4_step_pair`] interleaves two scalar RK4 steps.
+//!
+//! Nothing else in the core depends on this module; the one-run path never touches it.
 //!
 //! ```
 //! use twip_core::lanes::F64x2;
@@ -16,33 +18,12 @@
 //! assert_eq!(a.lanes(), [3.25, 1.0]);
 //! ```
 
+use crate::arith::Arith;
 use crate::integrate::System;
 use crate::model::accelerations_of;
-use crate::trig::sin_cos_f64x2;
-use crate::{Model, State};
+use crate::trig::{in_range, polynomials, sin_cos_f64};
+use crate::{Model, Real, State};
 use core::ops::{Add, Div, Mul, Neg, Sub};
-
-/// The operations a kernel needs: `+ - * /`, negation and constants.
-pub trait Arith:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
-{
-    /// The constant `v` (rounded to nearest for `f32`), in every lane.
-    fn splat(v: f64) -> Self;
-}
-
-impl Arith for f64 {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        v
-    }
-}
-
-impl Arith for f32 {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        v as f32
-    }
-}
 
 /// Two `f64` lanes, one per run; every operation acts lane by lane (written as two scalar
 /// operations, which the optimizer pairs into SSE2/NEON instructions).
@@ -103,6 +84,7 @@ impl Arith for F64x2 {
 ///
 /// ```
 /// use twip_core::integrate::rk4_step;
+/// use twip_core::arith::Arith;
 /// use twip_core::lanes::{F64x2, ModelX2};
 /// use twip_core::{Model, Params, State};
 /// let (a, mut p) = (Model::try_new(Params::paper()).unwrap(), Params::paper());
@@ -115,7 +97,6 @@ impl Arith for F64x2 {
 /// let (ra, rb) = ModelX2::split(&s2);
 /// assert_eq!(ra, rk4_step(&|_t, s: &State<f64>| a.derivative(s, 0.01), 0.0, &sa, 1e-3));
 /// assert_eq!(rb, rk4_step(&|_t, s: &State<f64>| b.derivative(s, -0.02), 0.0, &sb, 1e-3));
-/// # use twip_core::lanes::Arith;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelX2 {
@@ -140,7 +121,8 @@ impl ModelX2 {
     #[must_use]
     pub fn derivative(&self, s: &State<F64x2>, tau: F64x2) -> State<F64x2> {
         let f = [tau * self.lumped[5], -tau];
-        let [xdd, tdd] = accelerations_of(&self.lumped, sin_cos_f64x2(s.theta), s.theta_dot, f);
+        let (sn, cs) = sin_cos_f64x2(s.theta);
+        let [xdd, tdd] = accelerations_of(&self.lumped, (sn, cs), sn, s.theta_dot, f, None);
         State::new(s.x_dot, s.theta_dot, xdd, tdd)
     }
 
@@ -187,6 +169,61 @@ impl System<F64x2> for TorqueDriven<'_> {
     }
 }
 
+/// [`sin_cos_f64`] of each lane: both lanes through the polynomials at once when both are within
+/// `pi/4`, lane by lane otherwise (bit for bit the scalar results either way).
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_f64x2(x: F64x2) -> (F64x2, F64x2) {
+    let [a, b] = x.lanes();
+    if in_range(a) && in_range(b) { polynomials(x) } else { sin_cos_f64x2_by_lane(a, b) }
+}
+
+/// [`sin_cos_f64x2`] when a lane is outside the polynomials' range (a fallen robot, or a tilt of
+/// exactly zero before the first torque): rare, so kept out of the hot path.
+#[cold]
+#[inline(never)]
+fn sin_cos_f64x2_by_lane(a: f64, b: f64) -> (F64x2, F64x2) {
+    let ((sa, ca), (sb, cb)) = (sin_cos_f64(a), sin_cos_f64(b));
+    (F64x2::new(sa, sb), F64x2::new(ca, cb))
+}
+
+/// Two independent RK4 steps of size `h`, `a` from `(ta, sa)` and `b` from `(tb, sb)`, computed
+/// stage by stage together: each result is bit for bit the [`rk4_step`](crate::integrate::rk4_step) of its system, but the
+/// two dependency chains interleave, which a core executes faster than one chain after the
+/// other (Monte Carlo sweeps advance runs in pairs; `docs/PERFORMANCE.md`).
+///
+/// ```
+/// use twip_core::integrate::rk4_step;
+/// use twip_core::lanes::rk4_step_pair;
+/// use twip_core::State;
+/// let f = |_t: f64, s: &State<f64>| State::new(s.x_dot, s.theta_dot, -s.x, -s.theta);
+/// let g = |_t: f64, s: &State<f64>| State::new(s.x_dot, s.theta_dot, 0.0, 1.0);
+/// let (sa, sb) = (State::new(1.0, 0.1, 0.0, 0.0), State::new(0.0, 0.0, 2.0, 0.0));
+/// let (ra, rb) = rk4_step_pair((&f, 0.0, &sa), (&g, 0.5, &sb), 1e-3);
+/// assert_eq!((ra, rb), (rk4_step(&f, 0.0, &sa, 1e-3), rk4_step(&g, 0.5, &sb, 1e-3)));
+/// ```
+#[must_use]
+#[inline]
+pub fn rk4_step_pair<T: Real, A: System<T>, B: System<T>>(
+    (a, ta, sa): (&A, T, &State<T>),
+    (b, tb, sb): (&B, T, &State<T>),
+    h: T,
+) -> (State<T>, State<T>) {
+    let half = T::of(0.5);
+    let k1a = a.derivative(ta, sa);
+    let k1b = b.derivative(tb, sb);
+    let k2a = a.derivative(ta + half * h, &(*sa + k1a * (half * h)));
+    let k2b = b.derivative(tb + half * h, &(*sb + k1b * (half * h)));
+    let k3a = a.derivative(ta + half * h, &(*sa + k2a * (half * h)));
+    let k3b = b.derivative(tb + half * h, &(*sb + k2b * (half * h)));
+    let k4a = a.derivative(ta + h, &(*sa + k3a * h));
+    let k4b = b.derivative(tb + h, &(*sb + k3b * h));
+    (
+        *sa + (k1a + (k2a + k3a) * T::of(2.0) + k4a) * (h / T::of(6.0)),
+        *sb + (k1b + (k2b + k3b) * T::of(2.0) + k4b) * (h / T::of(6.0)),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,5 +245,23 @@ mod tests {
         let z = -F64x2::new(0.0, f64::NAN);
         assert!(z.lanes()[0].is_sign_negative() && z.lanes()[1].is_nan());
         assert_eq!(F64x2::splat(2.5), F64x2::new(2.5, 2.5));
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_bits() {
+        let xs = [0.3, -0.7, 0.785, 0.8, -2.0, 1e-9, f64::NAN, 0.0];
+        for &a in &xs {
+            for &b in &xs {
+                let (s, c) = sin_cos_f64x2(F64x2::new(a, b));
+                for (i, x) in [a, b].into_iter().enumerate() {
+                    let (s1, c1) = sin_cos_f64(x);
+                    assert_eq!(
+                        (s.lanes()[i].to_bits(), c.lanes()[i].to_bits()),
+                        (s1.to_bits(), c1.to_bits()),
+                        "{x}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -37,6 +37,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod arith;
 pub mod control;
 pub mod design;
 pub mod error;

@@ -7,7 +7,7 @@
 //! The motor torque enters through `B = [1/r, -1]^T`; [`Model::accelerations`] also takes any
 //! generalized force `[f_x, f_theta]` (disturbances, friction, the fully actuated twin).
 
-use crate::lanes::Arith;
+use crate::arith::Arith;
 use crate::{ParamError, Params, Pi, Real, State, trig};
 
 /// A 2×2 matrix, row-major.
@@ -76,7 +76,28 @@ impl<T: Real> Model<T> {
     #[inline(always)]
     pub fn accelerations(&self, s: &State<T>, f: [T; 2]) -> [T; 2] {
         let (sn, cs) = trig::sin_cos(s.theta);
-        accelerations_of(&self.lumped(), (sn, cs), s.theta_dot, f)
+        accelerations_of(&self.lumped(), (sn, cs), sn, s.theta_dot, f, None)
+    }
+
+    /// [`Model::accelerations`] on ground inclined by `slope` = `α` \[rad\] (positive uphill toward
+    /// `+x`), `theta` still measured from the vertical and `x` along the incline. Lagrange's
+    /// equations with `T = ½ π1 x'² + π2 cos(θ + α) x' θ' + ½ π3 θ'²`,
+    /// `V = (Mw + Mp) g x sin α + π4 cos θ`:
+    /// ```text
+    /// π1 x'' + π2 cos(θ+α) θ'' = f_x + π2 sin(θ+α) θ'² - (Mw + Mp) g sin α
+    /// π2 cos(θ+α) x'' + π3 θ'' = f_θ + π4 sin θ
+    /// ```
+    /// `α = 0` is [`Model::accelerations`] itself (eqs 4.3/4.4, the same operations, bit for bit).
+    /// `sin α` is [`num_traits::Float::sin`] (the platform's libm with `std`).
+    #[must_use]
+    pub fn accelerations_on_slope(&self, s: &State<T>, f: [T; 2], slope: T) -> [T; 2] {
+        if slope == T::zero() {
+            return self.accelerations(s, f);
+        }
+        let p = &self.params;
+        let coupling = trig::sin_cos(s.theta + slope);
+        let downhill = (p.wheel_mass + p.body_mass) * p.gravity * slope.sin();
+        accelerations_of(&self.lumped(), coupling, trig::sin(s.theta), s.theta_dot, f, Some(downhill))
     }
 
     /// `[pi1, pi2, pi3, pi4, pi1 pi3, 1/r]`, what [`accelerations_of`] and the torque input need.
@@ -135,19 +156,46 @@ impl<T: Real> Model<T> {
     }
 }
 
-/// The accelerations of eqs 4.3/4.4 from the lumped parameters `[pi1, pi2, pi3, pi4, pi1 pi3, _]`,
-/// `(sin theta, cos theta)`, `theta_dot` and the generalized force: one kernel for one run
-/// ([`Model::accelerations`]) and for two runs in lanes ([`crate::lanes::ModelX2`]).
+/// The accelerations of eqs 4.3/4.4, on level ground or on an incline: the one kernel behind
+/// [`Model::accelerations`], [`Model::accelerations_on_slope`] and the two runs in lanes of
+/// [`crate::lanes::ModelX2`].
+///
+/// `p` holds the lumped parameters `[pi1, pi2, pi3, pi4, pi1 pi3, _]`, `(sn, cs)` the sine and
+/// cosine of the coupling angle `theta + alpha`, `sin_theta` the sine of the tilt (gravity acts on
+/// the body through `theta` alone), `f` the generalized force and `downhill` the weight's
+/// component down the incline, `(Mw + Mp) g sin alpha`, or `None` on level ground (`alpha = 0`:
+/// then `sn` is `sin_theta`).
+///
+/// On level ground the two solutions share one reciprocal of `det M` (the plain path, its
+/// operations unchanged since the reciprocal was introduced); on an incline each divides by
+/// `det M`, the operations the slope model has always performed, so that slope runs keep their
+/// results bit for bit (the two roundings differ by at most an ulp).
 #[inline(always)]
-pub(crate) fn accelerations_of<L: Arith>(p: &[L; 6], (sn, cs): (L, L), theta_dot: L, f: [L; 2]) -> [L; 2] {
+pub(crate) fn accelerations_of<L: Arith>(
+    p: &[L; 6],
+    (sn, cs): (L, L),
+    sin_theta: L,
+    theta_dot: L,
+    f: [L; 2],
+    downhill: Option<L>,
+) -> [L; 2] {
     let [p1, p2, p3, p4, pi1_pi3, _] = *p;
     let m12 = p2 * cs;
     let rhs0 = f[0] + p2 * sn * theta_dot * theta_dot;
-    let rhs1 = f[1] + p4 * sn;
-    // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters. One division:
-    // the two solutions share the reciprocal (Cramer's rule).
-    let inv_det = L::splat(1.0) / (pi1_pi3 - m12 * m12);
-    [(p3 * rhs0 - m12 * rhs1) * inv_det, (p1 * rhs1 - m12 * rhs0) * inv_det]
+    let rhs1 = f[1] + p4 * sin_theta;
+    // det = pi1 pi3 - pi2² cos² >= pi1 pi3 - pi2² > 0 for physical parameters.
+    let det = pi1_pi3 - m12 * m12;
+    match downhill {
+        None => {
+            // One division: the two solutions share the reciprocal (Cramer's rule).
+            let inv_det = L::splat(1.0) / det;
+            [(p3 * rhs0 - m12 * rhs1) * inv_det, (p1 * rhs1 - m12 * rhs0) * inv_det]
+        }
+        Some(w) => {
+            let rhs0 = rhs0 - w;
+            [(p3 * rhs0 - m12 * rhs1) / det, (p1 * rhs1 - m12 * rhs0) / det]
+        }
+    }
 }
 
 /// `Y pi` for a 2×4 regressor and a parameter vector.
@@ -193,6 +241,40 @@ mod tests {
             - tau / r;
         let e2 = p.pi3() * tdd + p.pi2() * xdd * s.theta.cos() - p.pi4() * s.theta.sin() + tau;
         assert!(e1.abs() < 1e-12 && e2.abs() < 1e-12, "{e1} {e2}");
+    }
+
+    /// The slope model as the simulator's plant computed it before it moved into this kernel
+    /// (`twip-sim/src/plant.rs`, `Plant::accelerations_on_slope`), operation for operation.
+    fn accelerations_on_slope_before(m: &Model<f64>, s: &State<f64>, f: [f64; 2], a: f64) -> [f64; 2] {
+        let (p, pi) = (m.params(), m.pi());
+        let (sa, ca) = trig::sin_cos(s.theta + a);
+        let m12 = pi.pi2() * ca;
+        let rhs0 = f[0] + pi.pi2() * sa * s.theta_dot * s.theta_dot
+            - (p.wheel_mass + p.body_mass) * p.gravity * num_traits::Float::sin(a);
+        let rhs1 = f[1] + pi.pi4() * trig::sin(s.theta);
+        let det = pi.pi1() * pi.pi3() - m12 * m12;
+        [(pi.pi3() * rhs0 - m12 * rhs1) / det, (pi.pi1() * rhs1 - m12 * rhs0) / det]
+    }
+
+    #[test]
+    fn one_kernel_gives_level_ground_and_slopes_bit_for_bit() {
+        let m = model();
+        let bits = |a: [f64; 2]| a.map(f64::to_bits);
+        for (i, theta) in [-2.0, -0.7, -0.1, -0.0, 0.0, 1e-9, 0.05, 0.3, 0.9, 1.6].into_iter().enumerate() {
+            let s = State::new(0.1 * i as f64, theta, 0.4 - 0.1 * i as f64, 1.7 - 0.3 * i as f64);
+            for f in [[0.0, 0.0], [0.3, -0.01], [-2.0, 0.05]] {
+                let level = m.accelerations(&s, f);
+                assert_eq!(bits(m.accelerations_on_slope(&s, f, 0.0)), bits(level));
+                assert_eq!(bits(m.accelerations_on_slope(&s, f, -0.0)), bits(level));
+                for a in [0.0524, -0.0524, 0.3, -0.9] {
+                    assert_eq!(
+                        bits(m.accelerations_on_slope(&s, f, a)),
+                        bits(accelerations_on_slope_before(&m, &s, f, a)),
+                        "theta {theta}, f {f:?}, slope {a}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

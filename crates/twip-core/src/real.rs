@@ -1,6 +1,5 @@
 //! The floating-point abstraction the core is generic over.
 
-use crate::lanes::Arith;
 use num_traits::{Float, FloatConst};
 
 /// A floating-point scalar the core computes in: `f32` on a microcontroller, `f64` in simulation.
@@ -8,7 +7,7 @@ use num_traits::{Float, FloatConst};
 /// All transcendental functions come from [`num_traits::Float`], which uses `libm` in `no_std`,
 /// except [`Real::fast_sin_cos`], [`Real::fast_sin`] and [`Real::fast_cos`] (see [`crate::trig`]),
 /// which the model and the controllers call.
-pub trait Real: Float + FloatConst + Arith + Default + core::fmt::Debug + Send + Sync + 'static {
+pub trait Real: Float + FloatConst + Default + core::fmt::Debug + Send + Sync + 'static {
     /// Converts an `f64` constant into this type (rounding to nearest for `f32`).
     fn of(v: f64) -> Self;
     /// Converts this value to `f64` (exact for both implementations).

@@ -1,7 +1,7 @@
 //! The plant state `[x, theta, x_dot, theta_dot]`.
 
 use crate::Real;
-use crate::lanes::Arith;
+use crate::arith::Arith;
 use core::ops::{Add, Mul, Sub};
 
 /// State of the robot, in the fixed order `[x, theta, x_dot, theta_dot]`.

@@ -23,7 +23,7 @@
 //! ```
 
 use crate::Real;
-use crate::lanes::{Arith, F64x2};
+use crate::arith::Arith;
 
 #[rustfmt::skip]
 mod coeffs {
@@ -112,33 +112,15 @@ fn polynomials_f32(x: f32) -> (f32, f32) {
     (sin, cos)
 }
 
-/// [`sin_cos_f64`] of each lane: both lanes through the polynomials at once when both are within
-/// `pi/4`, lane by lane otherwise (bit for bit the scalar results either way).
-#[inline(always)]
-#[must_use]
-pub fn sin_cos_f64x2(x: F64x2) -> (F64x2, F64x2) {
-    let [a, b] = x.lanes();
-    if in_range(a) && in_range(b) { polynomials(x) } else { sin_cos_f64x2_by_lane(a, b) }
-}
-
-/// [`sin_cos_f64x2`] when a lane is outside the polynomials' range (a fallen robot, or a tilt of
-/// exactly zero before the first torque): rare, so kept out of the hot path.
-#[cold]
-#[inline(never)]
-fn sin_cos_f64x2_by_lane(a: f64, b: f64) -> (F64x2, F64x2) {
-    let ((sa, ca), (sb, cb)) = (sin_cos_f64(a), sin_cos_f64(b));
-    (F64x2::new(sa, sb), F64x2::new(ca, cb))
-}
-
 /// Within the polynomials' range. Zero goes to libm: the polynomial would turn `sin(-0)` into `+0`.
 #[inline(always)]
-fn in_range(x: f64) -> bool {
+pub(crate) fn in_range(x: f64) -> bool {
     x.abs() <= core::f64::consts::FRAC_PI_4 && x != 0.0
 }
 
 /// The two polynomials at `x` (`|x| <= pi/4` in every lane), written once for scalars and lanes.
 #[inline(always)]
-fn polynomials<L: Arith>(x: L) -> (L, L) {
+pub(crate) fn polynomials<L: Arith>(x: L) -> (L, L) {
     let k = L::splat;
     let (s, c) = (&coeffs::SIN, &coeffs::COS);
     let z = x * x;
@@ -207,23 +189,5 @@ mod tests {
         }
         assert_eq!(sin_cos_f64(0.0), (0.0, 1.0));
         assert!(sin_cos_f64(-0.0).0.is_sign_negative());
-    }
-
-    #[test]
-    fn lanes_give_the_scalar_bits() {
-        let xs = [0.3, -0.7, 0.785, 0.8, -2.0, 1e-9, f64::NAN, 0.0];
-        for &a in &xs {
-            for &b in &xs {
-                let (s, c) = sin_cos_f64x2(F64x2::new(a, b));
-                for (i, x) in [a, b].into_iter().enumerate() {
-                    let (s1, c1) = sin_cos_f64(x);
-                    assert_eq!(
-                        (s.lanes()[i].to_bits(), c.lanes()[i].to_bits()),
-                        (s1.to_bits(), c1.to_bits()),
-                        "{x}"
-                    );
-                }
-            }
-        }
     }
 }

@@ -34,7 +34,7 @@ pub struct Plant {
     pub friction: Option<Friction>,
     /// External disturbances (wind gusts already drawn).
     pub disturbances: Vec<Disturbance>,
-    /// Ground inclination \[rad\], positive uphill toward +x.
+    /// Ground inclination \[rad\], positive uphill toward +x (`Model::accelerations_on_slope`).
     pub slope: f64,
     /// DC motor between the torque command and the wheel.
     pub motor: Option<Motor>,
@@ -102,33 +102,8 @@ impl Plant {
             let d = dist.force(t, s, self.slope, r);
             f = [f[0] + d[0], f[1] + d[1]];
         }
-        if self.slope == 0.0 {
-            self.model.derivative_generalized(s, f)
-        } else {
-            let [xdd, tdd] = self.accelerations_on_slope(s, f);
-            State::new(s.x_dot, s.theta_dot, xdd, tdd)
-        }
-    }
-
-    /// Accelerations on ground inclined by `α = slope`, `theta` still measured from the vertical
-    /// and `x` along the incline. Lagrange's equations with
-    /// `T = ½ π1 x'² + π2 cos(θ + α) x' θ' + ½ π3 θ'²`, `V = (Mw + Mp) g x sin α + π4 cos θ`:
-    /// ```text
-    /// π1 x'' + π2 cos(θ+α) θ'' = f_x + π2 sin(θ+α) θ'² - (Mw + Mp) g sin α
-    /// π2 cos(θ+α) x'' + π3 θ'' = f_θ + π4 sin θ
-    /// ```
-    /// (`α = 0` gives eqs 4.3/4.4.)
-    #[must_use]
-    pub fn accelerations_on_slope(&self, s: &State<f64>, f: [f64; 2]) -> [f64; 2] {
-        let p = self.model.params();
-        let pi = self.model.pi();
-        let a = self.slope;
-        let (sa, ca) = twip_core::trig::sin_cos(s.theta + a);
-        let m12 = pi.pi2() * ca;
-        let rhs0 = f[0] + pi.pi2() * sa * s.theta_dot * s.theta_dot
-            - (p.wheel_mass + p.body_mass) * p.gravity * a.sin();
-        let rhs1 = f[1] + pi.pi4() * twip_core::trig::sin(s.theta);
-        let det = pi.pi1() * pi.pi3() - m12 * m12;
-        [(pi.pi3() * rhs0 - m12 * rhs1) / det, (pi.pi1() * rhs1 - m12 * rhs0) / det]
+        // On level ground (`slope == 0`) this is `Model::derivative_generalized`, bit for bit.
+        let [xdd, tdd] = self.model.accelerations_on_slope(s, f, self.slope);
+        State::new(s.x_dot, s.theta_dot, xdd, tdd)
     }
 }

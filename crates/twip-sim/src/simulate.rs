@@ -9,8 +9,9 @@ use crate::plant::{Actuation, Command, Plant};
 use crate::scenario::Scenario;
 use crate::signal::TorqueSignal;
 use crate::trajectory::Trajectory;
-use twip_core::integrate::{Dopri5Config, StepError, dopri5_advance, euler_step, rk4_step, rk4_step_pair};
-use twip_core::lanes::{Arith, F64x2, ModelX2};
+use twip_core::arith::Arith;
+use twip_core::integrate::{Dopri5Config, StepError, dopri5_advance, euler_step, rk4_step};
+use twip_core::lanes::{F64x2, ModelX2, rk4_step_pair};
 use twip_core::{Controller, Integrator, Model, Reference, Setpoint, State};
 
 /// Timing and termination settings of a run.
