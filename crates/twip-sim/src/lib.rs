@@ -10,6 +10,7 @@
 //! assert!(!run.summary.fell);
 //! ```
 
+pub mod batch;
 pub mod controllers;
 pub mod effects;
 pub mod lyapunov;

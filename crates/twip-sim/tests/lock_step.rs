@@ -2,7 +2,9 @@
 //! of the same runs alone (`run_scenario`): the pairing is for speed only. Checked on pairs that
 //! take every path of the lock-step loop: two bare plants (RK4 steps interleaved), a run that
 //! falls or ends while the other goes on, effects and events (each run advanced on its own),
-//! other integrators and sample rates, an open-loop run, and the fully actuated twin.
+//! other integrators and sample rates, an open-loop run, and the fully actuated twin. And the
+//! bare plant's fast paths (a copy of the model alone, two models in lanes in a pair) give what
+//! the plant's general derivative gives.
 
 use std::path::Path;
 use twip_sim::simulate::run_scenario_pair;
@@ -55,4 +57,28 @@ fn effects_integrators_rates_and_open_loop_in_lock_step_match_their_lone_runs() 
     ] {
         same_as_alone(&fig4, &load(file, overrides));
     }
+}
+
+#[test]
+fn the_bare_plant_fast_paths_give_what_the_general_plant_gives() {
+    // A friction of zero leaves the physics as it is but makes the plant not bare: every stage
+    // then goes through `Plant::derivative` with its effects, the plain path.
+    let bare = load("fig4.toml", &["simulation.duration=3.0"]);
+    let general = load(
+        "fig4.toml",
+        &[
+            "simulation.duration=3.0",
+            "friction.wheel_viscous=0.0",
+            "friction.wheel_coulomb=0.0",
+            "friction.bearing_viscous=0.0",
+            "friction.bearing_coulomb=0.0",
+        ],
+    );
+    assert!(!general.plant().is_bare() && bare.plant().is_bare());
+    let plain = run_scenario(&general, true).unwrap();
+    assert_eq!(run_scenario(&bare, true).unwrap(), plain, "a lone run on the model's copy");
+    let plain = run_scenario(&general, false);
+    let (lanes, _) = run_scenario_pair(&bare, &bare);
+    assert_eq!(lanes, plain, "a pair in lanes");
+    same_as_alone(&bare, &general);
 }
