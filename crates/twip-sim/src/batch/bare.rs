@@ -10,7 +10,7 @@ use twip_core::{Model, State};
 /// loop: its derivative is exactly [`Model::derivative`] of a copy of the true model, the same
 /// operations [`Plant::derivative`] performs for it, without the plant's checks and branches at
 /// every stage (a lone fig4 run is about 12 % faster this way, measured with `bench_scaling pair`).
-/// Two of them step as one RK4 step in lanes ([`rk4_step_two`]).
+/// Two such plants step as one RK4 step in lanes ([`rk4_step_two`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BarePlant {
     model: Model<f64>,
@@ -18,12 +18,18 @@ pub(crate) struct BarePlant {
 }
 
 impl BarePlant {
-    /// The fast path for `plant` under `command`, when it applies: a bare plant, closed loop
-    /// (no open-loop signal) and a motor torque.
+    /// The fast path for `plant` under `command`, when it applies ([`BarePlant::torque`]).
     #[inline]
     pub(crate) fn of(plant: &Plant, open_loop: Option<&TorqueSignal>, command: Command) -> Option<Self> {
+        Self::torque(plant, open_loop, command).map(|tau| Self { model: plant.model, tau })
+    }
+
+    /// The held motor torque when the fast path applies to `plant` under `command`: a bare
+    /// plant, closed loop (no open-loop signal) and a motor torque.
+    #[inline]
+    pub(crate) fn torque(plant: &Plant, open_loop: Option<&TorqueSignal>, command: Command) -> Option<f64> {
         match (plant.is_bare(), open_loop, command) {
-            (true, None, Command::Torque(tau)) => Some(Self { model: plant.model, tau }),
+            (true, None, Command::Torque(tau)) => Some(tau),
             _ => None,
         }
     }
@@ -36,16 +42,17 @@ impl System<f64> for BarePlant {
     }
 }
 
-/// One RK4 step of `h` of two bare plants from `(ta, sa)` and `(tb, sb)`, as one step over
-/// [`F64x2`] lanes: each result is bit for bit the [`rk4_step`] of its plant.
+/// One RK4 step of `h` of two bare plants, each a true model under a held torque, from
+/// `(ta, sa)` and `(tb, sb)`, as one step over [`F64x2`] lanes: each result is bit for bit the
+/// [`rk4_step`] of its [`BarePlant`] (the models read in place).
 #[inline]
 pub(crate) fn rk4_step_two(
-    (a, ta, sa): (&BarePlant, f64, &State<f64>),
-    (b, tb, sb): (&BarePlant, f64, &State<f64>),
+    (model_a, tau_a, ta, sa): (&Model<f64>, f64, f64, &State<f64>),
+    (model_b, tau_b, tb, sb): (&Model<f64>, f64, f64, &State<f64>),
     h: f64,
 ) -> (State<f64>, State<f64>) {
-    let models = ModelX2::new(&a.model, &b.model);
-    let tau = F64x2::new(a.tau, b.tau);
+    let models = ModelX2::new(model_a, model_b);
+    let tau = F64x2::new(tau_a, tau_b);
     let s = rk4_step(&models.under(tau), F64x2::new(ta, tb), &ModelX2::join(sa, sb), F64x2::new(h, h));
     ModelX2::split(&s)
 }

@@ -27,34 +27,37 @@ pub fn simulate_pair<C: Controller<f64>>(
     (setup_a, controller_a): (Setup<'_>, &mut C),
     (setup_b, controller_b): (Setup<'_>, &mut C),
 ) -> (Result<Run, SimError>, Result<Run, SimError>) {
-    let mut a = PairedRun { sim: Stepper::new(setup_a, controller_a, false), ended: None };
-    let mut b = PairedRun { sim: Stepper::new(setup_b, controller_b, false), ended: None };
-    while a.running() || b.running() {
-        if a.running() && b.running() {
+    let mut a = Stepper::new(setup_a, controller_a, false);
+    let mut b = Stepper::new(setup_b, controller_b, false);
+    let (mut ended_a, mut ended_b): (Ended, Ended) = (None, None);
+    while ended_a.is_none() || ended_b.is_none() {
+        if ended_a.is_none() && ended_b.is_none() {
             // Both controllers back to back, so that their work interleaves too.
-            let ((spa, ma), (spb, mb)) = (a.sim.measure(), b.sim.measure());
-            let tau_a = a.sim.control(&spa, &ma);
-            let tau_b = b.sim.control(&spb, &mb);
-            let sampled = a.sim.command(&spa, &ma, tau_a);
-            a.settle(sampled);
-            let sampled = b.sim.command(&spb, &mb, tau_b);
-            b.settle(sampled);
+            let ((spa, ma), (spb, mb)) = (a.measure(), b.measure());
+            let tau_a = a.control(&spa, &ma);
+            let tau_b = b.control(&spb, &mb);
+            for (sim, (sp, m, tau), ended) in
+                [(&mut a, (spa, ma, tau_a), &mut ended_a), (&mut b, (spb, mb, tau_b), &mut ended_b)]
+            {
+                settle(ended, sim.command(&sp, &m, tau));
+            }
         } else {
-            a.sample();
-            b.sample();
+            sample(&mut a, &mut ended_a);
+            sample(&mut b, &mut ended_b);
         }
-        match (a.running() && b.running()).then(|| rk4_step_together(&mut a.sim, &mut b.sim)).flatten() {
-            Some((ended_a, ended_b)) => {
-                a.note(ended_a);
-                b.note(ended_b);
+        let both = ended_a.is_none() && ended_b.is_none();
+        if let Some((sa, sb)) = if both { rk4_step_together(&mut a, &mut b) } else { None } {
+            for (sim, s, ended) in [(&mut a, sa, &mut ended_a), (&mut b, sb, &mut ended_b)] {
+                if let Err(e) = sim.end_single_step(s) {
+                    *ended = Some(Err(e));
+                }
             }
-            None => {
-                a.advance();
-                b.advance();
-            }
+        } else {
+            advance(&mut a, &mut ended_a);
+            advance(&mut b, &mut ended_b);
         }
     }
-    (a.finish(), b.finish())
+    (finish(a, ended_a), finish(b, ended_b))
 }
 
 /// [`run_scenario`](crate::simulate::run_scenario) of two scenarios (recording off), advanced in
@@ -70,65 +73,58 @@ pub fn run_scenario_pair(a: &Scenario, b: &Scenario) -> (Result<Run, SimError>, 
     }
 }
 
-/// One run of a pair, and how it ended once it has.
-struct PairedRun<'a, 'c, C> {
-    sim: Stepper<'a, 'c, C>,
-    /// `None` while the run goes on; `Some(Ok)` once its last sample is taken, `Some(Err)` on
-    /// failure.
-    ended: Option<Result<(), SimError>>,
-}
+/// How a run of a pair ended: `None` while it goes on, `Some(Ok)` once its last sample is taken,
+/// `Some(Err)` on failure. (This shape, the two flags beside the two steppers and both runs
+/// handled in one loop over the pair, is what the optimizer pairs best: 2,144 million
+/// instructions for `bench_scaling sweep 200 1`, against 2,192 million for the same loop written
+/// over a struct holding each stepper with its flag, where two of the four RK4 stages' lane
+/// divisions came out unpaired.)
+type Ended = Option<Result<(), SimError>>;
 
-impl<C: Controller<f64>> PairedRun<'_, '_, C> {
-    fn running(&self) -> bool {
-        self.ended.is_none()
-    }
-
-    /// Notes a sample's outcome: the last sample ends the run, an error fails it.
-    fn settle(&mut self, sampled: Result<Sample, SimError>) {
-        match sampled {
-            Ok(Sample::Continue) => {}
-            Ok(Sample::Finished | Sample::Fell { .. }) => self.ended = Some(Ok(())),
-            Err(e) => self.ended = Some(Err(e)),
-        }
-    }
-
-    /// Notes the outcome of a control period integrated elsewhere: an error fails the run.
-    fn note(&mut self, period: Result<(), SimError>) {
-        if let Err(e) = period {
-            self.ended = Some(Err(e));
-        }
-    }
-
-    fn sample(&mut self) {
-        if self.running() {
-            let sampled = self.sim.sample();
-            self.settle(sampled);
-        }
-    }
-
-    fn advance(&mut self) {
-        if self.running() {
-            let period = self.sim.advance();
-            self.note(period);
-        }
-    }
-
-    fn finish(self) -> Result<Run, SimError> {
-        match self.ended {
-            Some(Err(e)) => Err(e),
-            _ => Ok(self.sim.finish()),
-        }
+/// Notes a sample's outcome: the last sample ends the run, an error fails it.
+#[inline]
+fn settle(ended: &mut Ended, sampled: Result<Sample, SimError>) {
+    match sampled {
+        Ok(Sample::Continue) => {}
+        Ok(Sample::Finished | Sample::Fell { .. }) => *ended = Some(Ok(())),
+        Err(e) => *ended = Some(Err(e)),
     }
 }
 
-/// Both runs' control periods as one RK4 step each, taken together, when both periods are a
-/// single RK4 step of the same `dt` (the events due now applied first, as
+/// A sample of a run that goes on.
+#[inline]
+fn sample<C: Controller<f64>>(sim: &mut Stepper<'_, '_, C>, ended: &mut Ended) {
+    if ended.is_none() {
+        settle(ended, sim.sample());
+    }
+}
+
+/// A control period of a run that goes on, advanced alone.
+#[inline]
+fn advance<C: Controller<f64>>(sim: &mut Stepper<'_, '_, C>, ended: &mut Ended) {
+    if ended.is_none()
+        && let Err(e) = sim.advance()
+    {
+        *ended = Some(Err(e));
+    }
+}
+
+/// The run's result.
+fn finish<C: Controller<f64>>(sim: Stepper<'_, '_, C>, ended: Ended) -> Result<Run, SimError> {
+    match ended {
+        Some(Err(e)) => Err(e),
+        _ => Ok(sim.finish()),
+    }
+}
+
+/// Both runs' states after their control periods, integrated together, when both periods are
+/// a single RK4 step of the same `dt` (the events due now applied first, as
 /// [`Stepper::advance`] would); `None` (nothing integrated) otherwise.
 #[inline]
 fn rk4_step_together<C: Controller<f64>>(
     a: &mut Stepper<'_, '_, C>,
     b: &mut Stepper<'_, '_, C>,
-) -> Option<(Result<(), SimError>, Result<(), SimError>)> {
+) -> Option<(State<f64>, State<f64>)> {
     let single_rk4_step = |sim: &mut Stepper<'_, '_, C>| {
         sim.apply_events_due(sim.time());
         sim.is_single_rk4_step()
@@ -137,11 +133,13 @@ fn rk4_step_together<C: Controller<f64>>(
         return None;
     }
     let dt = a.dt();
-    let (sa, sb) = match (a.bare_plant(), b.bare_plant()) {
+    let (sa, sb) = match (a.bare_torque(), b.bare_torque()) {
         // Both bare plants under a torque: one RK4 step of two-lane vectors.
-        (Some(pa), Some(pb)) => {
-            bare::rk4_step_two((&pa, a.time(), a.state()), (&pb, b.time(), b.state()), dt)
-        }
+        (Some(tau_a), Some(tau_b)) => bare::rk4_step_two(
+            (a.model(), tau_a, a.time(), a.state()),
+            (b.model(), tau_b, b.time(), b.state()),
+            dt,
+        ),
         // Otherwise two scalar steps interleaved stage by stage.
         _ => {
             let fa = |t: f64, x: &State<f64>| a.derivative(t, x);
@@ -149,5 +147,5 @@ fn rk4_step_together<C: Controller<f64>>(
             rk4_step_pair((&fa, a.time(), a.state()), (&fb, b.time(), b.state()), dt)
         }
     };
-    Some((a.end_single_step(sa), b.end_single_step(sb)))
+    Some((sa, sb))
 }

@@ -357,10 +357,16 @@ impl<'a, 'c, C: Controller<f64>> Stepper<'a, 'c, C> {
         self.setup.config.dt
     }
 
-    /// The plant as the held command drives it, when that is the bare plant's fast path.
+    /// The held torque, when the plant under it takes the bare plant's fast path.
     #[inline]
-    pub(crate) fn bare_plant(&self) -> Option<BarePlant> {
-        BarePlant::of(&self.setup.plant, self.setup.open_loop, self.held_command)
+    pub(crate) fn bare_torque(&self) -> Option<f64> {
+        BarePlant::torque(&self.setup.plant, self.setup.open_loop, self.held_command)
+    }
+
+    /// The plant's true model now.
+    #[inline]
+    pub(crate) fn model(&self) -> &Model<f64> {
+        &self.setup.plant.model
     }
 
     /// The plant's derivative under the held command (or the open-loop signal), as
