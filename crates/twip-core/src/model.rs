@@ -88,7 +88,9 @@ impl<T: Real> Model<T> {
     /// π2 cos(θ+α) x'' + π3 θ'' = f_θ + π4 sin θ
     /// ```
     /// `α = 0` is [`Model::accelerations`] itself (eqs 4.3/4.4, the same operations, bit for bit).
-    /// `sin α` is [`num_traits::Float::sin`] (the platform's libm with `std`).
+    /// `sin α` is [`num_traits::Float::sin`]: the platform's libm when `num-traits` is built with
+    /// its `std` feature (as in every build of the simulator's binaries, tests and examples), the
+    /// `libm` crate otherwise.
     #[must_use]
     pub fn accelerations_on_slope(&self, s: &State<T>, f: [T; 2], slope: T) -> [T; 2] {
         if slope == T::zero() {
@@ -169,7 +171,7 @@ impl<T: Real> Model<T> {
 /// On level ground the two solutions share one reciprocal of `det M` (the plain path, its
 /// operations unchanged since the reciprocal was introduced); on an incline each divides by
 /// `det M`, the operations the slope model has always performed, so that slope runs keep their
-/// results bit for bit (the two roundings differ by at most an ulp).
+/// results bit for bit (the two ways of rounding differ by about an ulp).
 #[inline(always)]
 pub(crate) fn accelerations_of<L: Arith>(
     p: &[L; 6],
