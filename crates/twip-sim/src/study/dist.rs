@@ -221,7 +221,7 @@ impl Sampler {
 /// in the scenario's file, else the default the scenario validated to. Keys with a validated
 /// default: `plant.*` (the true parameters), `initial.*`, `simulation.{duration,dt,
 /// control_period,fall_angle}`, `reference.{target,duration}`, `seed`, and below `controller.`
-/// whatever the kind reports ([`ControllerConfig::value`]: its documented numeric keys, e.g.
+/// whatever the kind reports ([`ControllerConfig::value`](crate::kinds::ControllerConfig::value): its documented numeric keys, e.g.
 /// `nominal.*`, the cascade's `lambda`, `k`, `time_scale`, ..., `fuzzy.*_scale`, `adapt.*`).
 ///
 /// `Ok(None)`: no value known. `Err`: the key holds something that is not a number.
