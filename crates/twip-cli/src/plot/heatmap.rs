@@ -41,7 +41,7 @@ pub struct Heatmap {
     pub values: Vec<f64>,
     /// Colour scale.
     pub scale: Scale,
-    /// Contour levels drawn as thin black lines (continuous scale only); see [`Heatmap::levels`].
+    /// Contour levels drawn as thin black lines (continuous scale only).
     pub contours: Vec<f64>,
     /// Vertical guide lines at these x (e.g. the fuzzy sets' peaks).
     pub guides_x: Vec<f64>,
