@@ -33,7 +33,7 @@ pub enum Integrator {
 
 /// One classical RK4 step of size `h` from `(t, s)`.
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn rk4_step<T: Arith, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> State<T> {
     let half = T::splat(0.5);
     let k1 = sys.derivative(t, s);

@@ -15,9 +15,9 @@ mod bare;
 
 pub(crate) use bare::BarePlant;
 
-use crate::kinds::SimController;
+use crate::kinds::{Built, SimController};
 use crate::scenario::Scenario;
-use crate::simulate::{Run, Sample, Setup, SimError, Stepper, setup_of, simulate};
+use crate::simulate::{Run, Sample, Setup, SimError, Stepper, run_scenario, setup_of};
 use twip_core::State;
 use twip_core::lanes::rk4_step_pair;
 
@@ -66,11 +66,11 @@ pub fn simulate_pair<C: SimController>(
 /// two together faster on one core than one after the other (what sweeps use).
 pub fn run_scenario_pair(a: &Scenario, b: &Scenario) -> (Result<Run, SimError>, Result<Run, SimError>) {
     match (a.controller.build(), b.controller.build()) {
-        (Ok(mut ca), Ok(mut cb)) => simulate_pair((setup_of(a), &mut ca), (setup_of(b), &mut cb)),
-        (ca, cb) => (
-            ca.map_err(SimError::Config).and_then(|mut c| simulate(setup_of(a), &mut c, false)),
-            cb.map_err(SimError::Config).and_then(|mut c| simulate(setup_of(b), &mut c, false)),
-        ),
+        (Ok(Built::Builtin(mut ca)), Ok(Built::Builtin(mut cb))) => {
+            simulate_pair((setup_of(a), &mut ca), (setup_of(b), &mut cb))
+        }
+        // A build error or a custom kind: each alone.
+        _ => (run_scenario(a, false), run_scenario(b, false)),
     }
 }
 

@@ -237,15 +237,15 @@ macro_rules! kinds {
             Custom(custom::CustomSettings),
         }
 
-        /// Any controller twip can simulate, built from a [`ControllerConfig`].
+        /// Any built-in controller, built from a [`ControllerConfig`] (static dispatch: the
+        /// loop is generic over it; custom kinds run as [`Built::Custom`] beside it, so that
+        /// their trait object costs the built-in ones nothing).
         #[derive(Debug)]
         pub enum AnyController {
             $(
                 #[doc = concat!("Built from [`", stringify!($settings), "`].")]
                 $variant(<$settings as Kind>::Controller),
             )*
-            /// A kind from outside the built-in set.
-            Custom(Box<dyn custom::DynController>),
         }
 
         impl ControllerConfig {
@@ -259,10 +259,10 @@ macro_rules! kinds {
             }
 
             /// Builds a fresh controller (configurations were validated at load time).
-            pub fn build(&self) -> Result<AnyController, ParamError> {
+            pub fn build(&self) -> Result<Built, ParamError> {
                 Ok(match self {
-                    $(Self::$variant(s) => AnyController::$variant(s.build()?),)*
-                    Self::Custom(c) => AnyController::Custom(c.build()?),
+                    $(Self::$variant(s) => Built::Builtin(AnyController::$variant(s.build()?)),)*
+                    Self::Custom(c) => Built::Custom(c.build()?),
                 })
             }
 
@@ -302,7 +302,6 @@ macro_rules! kinds {
             ($self_:ident, $c:ident => $e:expr) => {
                 match $self_ {
                     $(AnyController::$variant($c) => $e,)*
-                    AnyController::Custom($c) => $e,
                 }
             };
         }
@@ -319,6 +318,18 @@ kinds! {
     PdFuzzy(PdFuzzySettings),
     FeedbackLinearization(FeedbackLinearizationSettings),
     TakagiSugeno(TakagiSugenoSettings),
+}
+
+/// A freshly built controller.
+// Built once per run and unwrapped at once; boxing the large variant would put the hot
+// controller behind a pointer for the whole run.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug)]
+pub enum Built {
+    /// A built-in kind (static dispatch).
+    Builtin(AnyController),
+    /// A kind from outside the built-in set (a trait object).
+    Custom(Box<dyn custom::DynController>),
 }
 
 impl ControllerConfig {

@@ -15,7 +15,7 @@ pub(crate) use stepper::{Sample, Stepper};
 
 use crate::effects::sensors::SensorState;
 use crate::effects::{Actuator, Event, NoiseSource, generator};
-use crate::kinds::SimController;
+use crate::kinds::{Built, SimController};
 use crate::lyapunov::LyapunovMonitor;
 use crate::metrics::Summary;
 use crate::plant::Plant;
@@ -160,8 +160,10 @@ pub fn simulate<C: SimController>(
 /// Runs a validated scenario with the controller it names, drawing random effects from the
 /// scenario's seed on stream `sc.noise_stream`.
 pub fn run_scenario(sc: &Scenario, record: bool) -> Result<Run, SimError> {
-    let mut c = sc.controller.build().map_err(SimError::Config)?;
-    simulate(setup_of(sc), &mut c, record)
+    match sc.controller.build().map_err(SimError::Config)? {
+        Built::Builtin(mut c) => simulate(setup_of(sc), &mut c, record),
+        Built::Custom(mut c) => simulate(setup_of(sc), &mut c, record),
+    }
 }
 
 /// What [`simulate`] needs of a scenario besides the controller, with the random parts of the
