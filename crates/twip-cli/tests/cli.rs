@@ -133,3 +133,41 @@ fn no_arguments_runs_the_default_into_out() {
     // No temporary files are left next to the results.
     assert!(files_below(&dir).iter().all(|p| !p.to_string_lossy().ends_with(".tmp")));
 }
+
+/// The README's "Your own robot" section, run as written: its TOML saved as `my-robot.toml`, its
+/// commands run in that directory. The paper's controller balances and drives that robot to the
+/// target, and the comparison lists every closed-loop kind with the settings it ran with.
+#[test]
+fn the_readme_own_robot_section_runs_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = readme.split("## Your own robot").nth(1).expect("README has the section");
+    let section = section.split("\n## ").next().unwrap();
+    let block = |lang: &str| {
+        let start = section.find(&format!("```{lang}\n")).unwrap_or_else(|| panic!("a ```{lang} block"));
+        let rest = &section[start + lang.len() + 4..];
+        rest[..rest.find("```").unwrap()].to_string()
+    };
+    let dir = scratch("own-robot");
+    std::fs::write(dir.join("my-robot.toml"), block("toml")).unwrap();
+    let commands: Vec<String> = block("sh").lines().filter(|l| !l.trim().is_empty()).map(String::from).collect();
+    assert_eq!(commands.len(), 2, "{commands:?}");
+    for c in &commands {
+        let args: Vec<&str> = c.split_whitespace().collect();
+        assert_eq!(args[0], "twip", "{c}");
+        let out = twip(&dir, &args[1..]);
+        assert!(out.status.success(), "{c}: {}", stderr(&out));
+    }
+    let run = read_json(&dir.join("out/my-robot/summary.json"));
+    assert_eq!(run["fell"], false);
+    let settled = run["settling_time"].as_f64().expect("settles");
+    assert!(settled < 12.0, "settles at {settled} s");
+    assert!((run["final_state"]["x"].as_f64().unwrap() - 2.0).abs() < 0.01);
+    let rows = read_json(&dir.join("out/my-robot-compare/comparison.json"));
+    let listed: Vec<&str> = rows.as_array().unwrap().iter().map(|r| r["controller"].as_str().unwrap()).collect();
+    for kind in twip_sim::scenario::closed_loop_kinds() {
+        assert!(listed.contains(&kind), "{kind} missing from the comparison: {listed:?}");
+        // Each kind ran on the robot of [plant] as its belief.
+        let sc = std::fs::read_to_string(dir.join(format!("out/my-robot-compare/{kind}/scenario.toml"))).unwrap();
+        assert!(sc.contains("body_mass = 3.0"), "{kind}");
+    }
+}

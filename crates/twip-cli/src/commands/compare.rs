@@ -179,6 +179,9 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .iter()
         .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
         .collect::<Result<Vec<_>, _>>()?;
+    for sc in &scenarios {
+        super::print_notes(&sc.notes);
+    }
     // One thread per controller; results in the order of `kinds`.
     let runs: Vec<Run> = std::thread::scope(|scope| {
         let handles: Vec<_> =

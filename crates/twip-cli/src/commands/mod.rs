@@ -42,10 +42,19 @@ pub fn run(cli: Cli) -> Result<()> {
 }
 
 pub fn load(path: Option<&Path>, set: &[String]) -> Result<Scenario> {
-    Ok(match path {
+    let sc = match path {
         Some(p) => Scenario::from_file(p, set)?,
         None => Scenario::default_with(set)?,
-    })
+    };
+    print_notes(&sc.notes);
+    Ok(sc)
+}
+
+/// Prints what validation noted about valid but questionable settings, on standard error.
+pub fn print_notes(notes: &[String]) {
+    for n in notes {
+        eprintln!("note: {n}");
+    }
 }
 
 pub fn run_checked(sc: &Scenario) -> Result<Run> {

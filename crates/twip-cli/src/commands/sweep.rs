@@ -126,6 +126,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         shard,
     };
     let sweep = Sweep::new(spec).map_err(bad)?;
+    super::print_notes(&sweep.notes());
     let range = sweep.range();
     let pb = progress_bar(range.end - range.start, "runs");
     let rows = sweep.run(a.threads, &|_, _| pb.inc(1)).map_err(bad)?;

@@ -101,9 +101,14 @@ impl<T: Real> CascadeConfig<T> {
     /// controller's belief `nominal`. `U = 5.89 τ_h` with `τ_h = π1 π4 / (π1 + π2/r)`; `k`, `ρ`,
     /// `ρ0`, `ρ_max`, `γ` times `π1 / 0.714 kg`; `N = max(25, Λ11 / (0.45 z))` with
     /// `z = sqrt(a - π2 π4 / (h0 det))` the x/τ zero (`a = π1 π4 / det`, `det = π1 π3 - π2²`).
-    /// For the paper's robot it returns [`paper`](Self::paper) up to rounding (U = 1.000, N = 25).
+    /// For the paper's robot (exactly [`Params::paper`]) it returns [`paper`](Self::paper) itself
+    /// (the rule gives it up to rounding: U = 1.000, N = 25), so that the paper's robot runs the
+    /// paper's constants whichever scaling a scenario names.
     #[must_use]
     pub fn auto(nominal: &Params<T>, lambda: T, k: T) -> Self {
+        if *nominal == Params::paper() {
+            return Self::paper(lambda, k);
+        }
         let pi = nominal.pi();
         let r = nominal.wheel_radius;
         let (p1, p2, p3, p4) = (pi.pi1(), pi.pi2(), pi.pi3(), pi.pi4());

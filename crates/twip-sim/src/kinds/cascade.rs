@@ -109,12 +109,12 @@ pub struct CascadeSettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: CascadeSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let [lambda, _] = gain(ctx, "controller.lambda", spec.lambda, 20.0)?;
     let [k, _] = gain(ctx, "controller.k", spec.k, 20.0)?;
-    let base = match ctx.choice("controller.scaling", spec.scaling.as_deref(), "paper", &["paper", "auto"])? {
-        "auto" => CascadeConfig::auto(&nominal, lambda, k),
-        _ => CascadeConfig::paper(lambda, k),
+    let base = match scaling(cx, &spec, &nominal)? {
+        Scaling::Auto => CascadeConfig::auto(&nominal, lambda, k),
+        Scaling::Paper => CascadeConfig::paper(lambda, k),
     };
     let theta_max = theta_max(ctx, spec.theta_max, base.theta_max)?;
     let slotine = cx.kind == SLOTINE_LI.name;
@@ -148,6 +148,68 @@ fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig,
     };
     config.validate().map_err(|e| ctx.err(&format!("controller.{}", e.field()), e.to_string()))?;
     Ok(ControllerConfig::Cascade(CascadeSettings { config, nominal, kind: cx.kind }))
+}
+
+/// Where the cascade's constants come from.
+enum Scaling {
+    /// The constants found for the paper's 0.68 kg robot.
+    Paper,
+    /// Derived from the belief (`CascadeConfig::auto`; the paper's constants on the paper's robot).
+    Auto,
+}
+
+/// The keys whose values `scaling = "auto"` derives from the belief.
+const DERIVED: [&str; 6] =
+    ["time_scale", "rho", "fuzzy.u_scale", "adapt.gamma", "adapt.rho0", "adapt.rho_max"];
+
+/// `scaling`: `"auto"` unless the scenario says `"paper"`, or (a scenario written before the
+/// belief followed `[plant]`) pins a derived constant without naming a scaling: then the pinned
+/// constants are the paper's scale, and a note says so when the belief is not the paper's robot.
+/// `"auto"` with a pinned derived constant is an error naming it: one or the other.
+fn scaling(cx: &KindCx<'_, '_>, spec: &CascadeSpec, nominal: &Params<f64>) -> Result<Scaling, ScenarioError> {
+    let ctx = cx.ctx;
+    let pinned: Vec<&str> = DERIVED
+        .into_iter()
+        .filter(|k| match *k {
+            "time_scale" => spec.time_scale.is_some(),
+            "rho" => spec.rho.is_some(),
+            "fuzzy.u_scale" => spec.fuzzy.as_ref().is_some_and(|f| f.u_scale.is_some()),
+            "adapt.gamma" => spec.adapt.as_ref().is_some_and(|a| a.gamma.is_some()),
+            "adapt.rho0" => spec.adapt.as_ref().is_some_and(|a| a.rho0.is_some()),
+            _ => spec.adapt.as_ref().is_some_and(|a| a.rho_max.is_some()),
+        })
+        .collect();
+    let paper_robot = *nominal == Params::paper();
+    let default = if pinned.is_empty() { "auto" } else { "paper" };
+    let named = ctx.choice("controller.scaling", spec.scaling.as_deref(), default, &["paper", "auto"])?;
+    if named == "auto" {
+        if let (Some(first), false) = (pinned.first(), paper_robot) {
+            return Err(ctx.err(
+                &format!("controller.{first}"),
+                format!(
+                    "is pinned while scaling = \"auto\" derives it from the belief (pinned: {}); \
+                     remove the pinned keys to use the derived values, or set scaling = \"paper\" \
+                     to keep the constants found for the paper's robot",
+                    pinned.join(", ")
+                ),
+            ));
+        }
+        return Ok(Scaling::Auto);
+    }
+    if !paper_robot {
+        let why = if spec.scaling.is_some() {
+            "scaling = \"paper\"".to_string()
+        } else {
+            format!("the pinned {} (scaling defaults to \"paper\" when they are given)", pinned.join(", "))
+        };
+        cx.note(format!(
+            "{}: {why} keeps the constants found for the paper's 0.68 kg robot, but the controller \
+             believes another robot; for constants derived from the belief remove the pinned keys \
+             and scaling (or set scaling = \"auto\")",
+            cx.kind
+        ));
+    }
+    Ok(Scaling::Paper)
 }
 
 impl Kind for CascadeSettings {

@@ -1,6 +1,7 @@
 //! Pieces several kinds share: the belief, the fuzzy table, the adaptive bound, gains, the outer
 //! position loop, LQR weights and poles, and the subtitle's number format.
 
+use super::KindCx;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::ParamsSpec;
 use crate::scenario::validate::{Context, params};
@@ -94,12 +95,22 @@ pub(crate) fn kind_spec<T: for<'de> Deserialize<'de>>(
     })
 }
 
-/// `[controller.nominal]`: the controller's belief, defaulting to the paper's robot (never to `[plant]`).
-pub(crate) fn nominal(ctx: &Context<'_>, spec: Option<&ParamsSpec>) -> Result<Params<f64>, ScenarioError> {
-    let spec = spec.cloned().unwrap_or_default();
+/// `[controller.nominal]`: the controller's belief. Values not given come from the simulated
+/// robot (`[plant]`: describe your robot once), or from the paper's robot with `from = "paper"`
+/// (the paper's unknown-parameter studies: the true robot differs, the controller keeps
+/// believing the paper's).
+pub(crate) fn nominal(cx: &KindCx<'_, '_>, spec: Option<&ParamsSpec>) -> Result<Params<f64>, ScenarioError> {
+    let ctx = cx.ctx;
+    let mut spec = spec.cloned().unwrap_or_default();
     if spec.actuation.is_some() {
         return Err(ctx.err("controller.nominal.actuation", "is a key of [plant] only"));
     }
+    let base =
+        match ctx.choice("controller.nominal.from", spec.from.as_deref(), "plant", &["plant", "paper"])? {
+            "paper" => Params::paper(),
+            _ => cx.plant,
+        };
+    spec.fill(base.to_array());
     params(ctx, "controller.nominal", &spec)
 }
 
@@ -361,4 +372,20 @@ pub(crate) const fn key(
     numeric: bool,
 ) -> super::KeyDoc {
     super::KeyDoc { key, default, doc, numeric }
+}
+
+/// For the kinds whose default gains were tuned by hand for the paper's robot (`"pid"`,
+/// `"pd_fuzzy"`): a note when they run with those defaults on a belief that is another robot.
+pub(crate) fn note_paper_gains(cx: &KindCx<'_, '_>, nominal: &Params<f64>, any_gain_given: bool) {
+    if !any_gain_given && *nominal != Params::paper() {
+        cx.note(format!(
+            "{}: its default gains were tuned by hand for the paper's 0.68 kg robot and are not \
+             derived from the belief (this robot: body_mass = {} kg, com_distance = {} m); set its \
+             gains (`twip controllers {}` lists them) before trusting its result",
+            cx.kind,
+            display_number(nominal.body_mass),
+            display_number(nominal.com_distance),
+            cx.kind
+        ));
+    }
 }

@@ -40,7 +40,7 @@ pub struct FeedbackLinearizationSettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: PolesSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let poles = poles(ctx, spec.poles.as_deref())?;
     let lin = pfl_model(&model(ctx, nominal)?);
     let k = design::place(&lin.a, &lin.b, poles).map_err(|e| design_error(ctx, e))?;

@@ -46,7 +46,7 @@ pub struct FuzzySettings {
 
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let spec: FuzzyOnlySpec = cx.spec(table)?;
-    let nominal = nominal(cx.ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let config = fuzzy(cx.ctx, spec.fuzzy.as_ref(), FuzzyBalanceConfig::default())?;
     Ok(ControllerConfig::Fuzzy(FuzzySettings { config, nominal }))
 }

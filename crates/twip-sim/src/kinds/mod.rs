@@ -79,6 +79,8 @@ pub struct KindCx<'a, 'c> {
     pub actuation: Actuation,
     /// The controller's sample period \[s\] (for discrete designs).
     pub control_period: f64,
+    /// The simulated robot (`[plant]`, validated): what the belief defaults to.
+    pub plant: Params<f64>,
 }
 
 impl KindCx<'_, '_> {
@@ -104,12 +106,18 @@ impl KindCx<'_, '_> {
         self.ctx.nonnegative(key, v, default)
     }
 
-    /// `[controller.nominal]`: the controller's belief of the plant.
+    /// `[controller.nominal]`: the controller's belief of the plant (values not given come from
+    /// `[plant]`, or from the paper's robot with `from = "paper"`).
     pub fn nominal(
         &self,
         spec: Option<&crate::scenario::spec::ParamsSpec>,
     ) -> Result<Params<f64>, ScenarioError> {
-        common::nominal(self.ctx, spec)
+        common::nominal(self, spec)
+    }
+
+    /// Records a note about a valid but questionable setting (`Scenario::notes`).
+    pub fn note(&self, message: impl Into<String>) {
+        self.ctx.note(message);
     }
 }
 
@@ -376,6 +384,7 @@ pub(crate) fn validate(
     mut table: toml::Table,
     actuation: Actuation,
     control_period: f64,
+    plant: Params<f64>,
 ) -> Result<ControllerConfig, ScenarioError> {
     let names = registry.names();
     let kind = match table.remove("kind") {
@@ -402,7 +411,7 @@ pub(crate) fn validate(
             ),
         ));
     }
-    let cx = KindCx { ctx, kind: entry.name, actuation, control_period };
+    let cx = KindCx { ctx, kind: entry.name, actuation, control_period, plant };
     (entry.validate)(&cx, table)
 }
 

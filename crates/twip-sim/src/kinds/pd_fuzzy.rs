@@ -1,7 +1,8 @@
 //! `"pd_fuzzy"`: a PD tilt term plus the Table 1 fuzzy term, under a PD position loop.
 
 use super::common::{
-    FUZZY_KEYS, FuzzySpec, fuzzy, fuzzy_subtitle, fuzzy_value, key, n, nominal, position, position_value,
+    FUZZY_KEYS, FuzzySpec, fuzzy, fuzzy_subtitle, fuzzy_value, key, n, nominal, note_paper_gains, position,
+    position_value,
 };
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
@@ -62,8 +63,10 @@ pub struct PdFuzzySettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: PdFuzzySpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let base = PdFuzzyConfig::<f64>::paper();
+    let gains = [spec.kp, spec.kd, spec.position_kp, spec.position_kd];
+    note_paper_gains(cx, &nominal, gains.iter().any(Option::is_some));
     let config = PdFuzzyConfig {
         position: position(ctx, spec.position_kp, spec.position_kd, spec.theta_max, base.position)?,
         kp: ctx.nonnegative("controller.kp", spec.kp, base.kp)?,

@@ -1,6 +1,6 @@
 //! `"pid"`: cascade PID — a PD position loop giving the tilt reference, a PID tilt loop.
 
-use super::common::{key, n, nominal, position, position_value};
+use super::common::{key, n, nominal, note_paper_gains, position, position_value};
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::ParamsSpec;
@@ -81,8 +81,10 @@ pub struct PidSettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: PidSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let base = PidConfig::<f64>::paper();
+    let gains = [spec.kp, spec.ki, spec.kd, spec.position_kp, spec.position_kd];
+    note_paper_gains(cx, &nominal, gains.iter().any(Option::is_some));
     let anti_windup = match ctx.choice(
         "controller.anti_windup",
         spec.anti_windup.as_deref(),

@@ -89,7 +89,7 @@ pub struct RobustSettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: RobustSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let gains = RobustGains {
         lambda: gain(ctx, "controller.lambda", spec.lambda, 20.0)?,
         k: gain(ctx, "controller.k", spec.k, 20.0)?,

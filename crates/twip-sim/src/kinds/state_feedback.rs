@@ -109,7 +109,7 @@ fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig,
     let ctx = cx.ctx;
     if cx.kind == POLE_PLACEMENT.name {
         let spec: PolesSpec = cx.spec(table)?;
-        let nominal = nominal(ctx, spec.nominal.as_ref())?;
+        let nominal = nominal(cx, spec.nominal.as_ref())?;
         let poles = poles(ctx, spec.poles.as_deref())?;
         let lin = linearize(&model(ctx, nominal)?);
         let k = design::place(&lin.a, &lin.b, poles).map_err(|e| design_error(ctx, e))?;
@@ -121,7 +121,7 @@ fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig,
         }));
     }
     let spec: LqrSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let (q_diag, q) = weight(ctx, spec.q.as_deref())?;
     let r = ctx.positive("controller.r", spec.r, LqrWeights::default().r)?;
     let lin = linearize(&model(ctx, nominal)?);

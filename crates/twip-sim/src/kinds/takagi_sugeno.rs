@@ -62,7 +62,7 @@ pub struct TakagiSugenoSettings {
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let ctx = cx.ctx;
     let spec: TakagiSugenoSpec = cx.spec(table)?;
-    let nominal = nominal(ctx, spec.nominal.as_ref())?;
+    let nominal = nominal(cx, spec.nominal.as_ref())?;
     let (q_diag, q) = weight(ctx, spec.q.as_deref())?;
     let defaults = TakagiSugenoDesign::default();
     let r = ctx.positive("controller.r", spec.r, defaults.weights.r)?;

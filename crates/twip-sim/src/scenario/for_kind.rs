@@ -71,7 +71,11 @@ impl Scenario {
         origin: &str,
         kind: &str,
     ) -> Result<(toml::Table, String), ScenarioError> {
-        let nominal = table.get("controller").and_then(|c| c.get("nominal")).cloned();
+        // The belief goes along to every kind that takes one (not to open loop).
+        let takes_belief =
+            Registry::builtin().entry(kind).is_none_or(|e| e.keys().any(|k| k.key == "nominal.*"));
+        let nominal =
+            table.get("controller").and_then(|c| c.get("nominal")).filter(|_| takes_belief).cloned();
         let mut ctl = toml::Table::new();
         ctl.insert("kind".into(), toml::Value::String(kind.to_string()));
         if let Some(n) = nominal {

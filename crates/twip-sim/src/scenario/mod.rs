@@ -76,6 +76,9 @@ pub struct Scenario {
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
     /// `i` to stream `i`, so results do not depend on threads or sharding). 0 for a single run.
     pub noise_stream: u64,
+    /// What validation had to say about settings that are valid but questionable (e.g. the
+    /// paper's constants on a robot that is not the paper's): the CLI prints them as `note:`.
+    pub notes: Vec<String>,
     /// What [`Scenario::edited`] starts from.
     source: Source,
 }
@@ -159,6 +162,7 @@ impl Scenario {
             overrides: &overrides,
             dir: source.dir.clone(),
             registry: &source.registry,
+            notes: Default::default(),
         };
         validate::validate(&ctx, spec, source.clone())
     }

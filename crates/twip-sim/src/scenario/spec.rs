@@ -54,6 +54,9 @@ pub struct ParamsSpec {
     pub gravity: Option<f64>,
     /// `[plant]` only: `"underactuated"` (default) or `"fully_actuated"`.
     pub actuation: Option<String>,
+    /// `[controller.nominal]` only: where the values not given come from, `"plant"` (default:
+    /// the controller believes the robot of `[plant]`) or `"paper"` (the paper's robot).
+    pub from: Option<String>,
 }
 
 impl ParamsSpec {

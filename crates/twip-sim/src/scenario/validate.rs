@@ -30,9 +30,16 @@ pub(crate) struct Context<'a> {
     pub dir: Option<PathBuf>,
     /// The controller kinds the scenario may name.
     pub registry: &'a Registry,
+    /// What validation has to say about a valid scenario (see [`Scenario::notes`]).
+    pub notes: std::cell::RefCell<Vec<String>>,
 }
 
 impl Context<'_> {
+    /// Records a note about a valid but questionable setting (shown to the user, not an error).
+    pub(crate) fn note(&self, message: impl Into<String>) {
+        self.notes.borrow_mut().push(message.into());
+    }
+
     /// An error about `key`, located in the file or attributed to the `--set` that supplied it.
     pub(crate) fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
         let mut e = ScenarioError::at_key(self.origin, key, message);
@@ -210,12 +217,16 @@ pub(super) fn validate(
     {
         return Err(ctx.err("plant.actuation", "the fully actuated twin takes no [actuator] or [sensors]"));
     }
+    if spec.plant.from.is_some() {
+        return Err(ctx.err("plant.from", "is a key of [controller.nominal] only"));
+    }
     let controller = crate::kinds::validate(
         ctx,
         ctx.registry,
         spec.controller.unwrap_or_default(),
         actuation,
         sim.control_period,
+        params,
     )?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
@@ -237,6 +248,7 @@ pub(super) fn validate(
         effects,
         seed,
         noise_stream: 0,
+        notes: ctx.notes.take(),
         source,
     })
 }

@@ -377,6 +377,12 @@ mod tests {
         let sc = Scenario::from_toml_str("[controller.nominal]\nbody_mass = 0.9\n", "t.toml", &[]).unwrap();
         assert_eq!(scenario_value(&sc, "controller.nominal.body_mass"), Ok(Some(0.9)));
         assert_eq!(scenario_value(&sc, "controller.nominal.wheel_radius"), Ok(Some(paper.wheel_radius)));
+        // The belief is not the paper's robot, so the default scaling derives the bound's cap
+        // from it (rho_max = 1 kg times pi1 / 0.714 kg); with the paper's scaling it is 1.
+        let pi1 = 0.076 + 0.9 + 3.42e-5 / (0.03 * 0.03);
+        assert_eq!(scenario_value(&sc, "controller.adapt.rho_max"), Ok(Some(pi1 / 0.714)));
+        let set = ["controller.scaling=paper".to_string()];
+        let sc = Scenario::from_toml_str("[controller.nominal]\nbody_mass = 0.9\n", "t.toml", &set).unwrap();
         assert_eq!(scenario_value(&sc, "controller.adapt.rho_max"), Ok(Some(1.0)));
     }
 }

@@ -456,6 +456,36 @@ impl Sweep {
         Ok(Self { spec, base, samplers, keys })
     }
 
+    /// What validation noted about the base scenario, and a note when a varied `plant.*` key is
+    /// one the controller's belief follows (then every run's controller knows its robot exactly,
+    /// which is not a robustness study).
+    #[must_use]
+    pub fn notes(&self) -> Vec<String> {
+        let mut out = self.base.notes.clone();
+        let follows = |name: &str| {
+            let pinned = self.base.file_value(&format!("controller.nominal.{name}")).is_some()
+                || self
+                    .spec
+                    .overrides
+                    .iter()
+                    .any(|o| o.trim_start().starts_with(&format!("controller.nominal.{name}=")));
+            let from_paper = self.base.file_value("controller.nominal.from").and_then(toml::Value::as_str)
+                == Some("paper");
+            self.base.controller.nominal().is_some() && !pinned && !from_paper
+        };
+        let followed: Vec<&str> =
+            self.keys.iter().filter_map(|k| k.strip_prefix("plant.")).filter(|n| follows(n)).collect();
+        if !followed.is_empty() {
+            out.push(format!(
+                "the controller's belief follows [plant], so varying plant.{} varies what the controller \
+                 believes too (every run knows its robot); to study a robot the controller does not know, \
+                 pin the belief: [controller.nominal] with the values, or from = \"paper\"",
+                followed.join(", plant.")
+            ));
+        }
+        out
+    }
+
     /// The inputs.
     #[must_use]
     pub fn spec(&self) -> &SweepSpec {
