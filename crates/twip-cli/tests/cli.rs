@@ -149,7 +149,8 @@ fn the_readme_own_robot_section_runs_as_written() {
     };
     let dir = scratch("own-robot");
     std::fs::write(dir.join("my-robot.toml"), block("toml")).unwrap();
-    let commands: Vec<String> = block("sh").lines().filter(|l| !l.trim().is_empty()).map(String::from).collect();
+    let commands: Vec<String> =
+        block("sh").lines().filter(|l| !l.trim().is_empty()).map(String::from).collect();
     assert_eq!(commands.len(), 2, "{commands:?}");
     for c in &commands {
         let args: Vec<&str> = c.split_whitespace().collect();
@@ -163,11 +164,13 @@ fn the_readme_own_robot_section_runs_as_written() {
     assert!(settled < 12.0, "settles at {settled} s");
     assert!((run["final_state"]["x"].as_f64().unwrap() - 2.0).abs() < 0.01);
     let rows = read_json(&dir.join("out/my-robot-compare/comparison.json"));
-    let listed: Vec<&str> = rows.as_array().unwrap().iter().map(|r| r["controller"].as_str().unwrap()).collect();
+    let listed: Vec<&str> =
+        rows.as_array().unwrap().iter().map(|r| r["controller"].as_str().unwrap()).collect();
     for kind in twip_sim::scenario::closed_loop_kinds() {
         assert!(listed.contains(&kind), "{kind} missing from the comparison: {listed:?}");
         // Each kind ran on the robot of [plant] as its belief.
-        let sc = std::fs::read_to_string(dir.join(format!("out/my-robot-compare/{kind}/scenario.toml"))).unwrap();
+        let sc =
+            std::fs::read_to_string(dir.join(format!("out/my-robot-compare/{kind}/scenario.toml"))).unwrap();
         assert!(sc.contains("body_mass = 3.0"), "{kind}");
     }
 }

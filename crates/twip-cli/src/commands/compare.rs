@@ -37,10 +37,12 @@ pub struct CompareArgs {
 
 /// Help text after the options.
 pub const AFTER_HELP: &str = "\
-Each controller runs with its own defaults on the same plant, initial state, reference,
-disturbances and seed: the file's [controller] table is replaced by { kind = K } and the file's
-[controller.nominal] (the controllers' belief of the plant). --set applies to every run, so
---set controller.<key> works only for a key every listed kind accepts (e.g. nominal.*).
+Every controller runs on the same plant, initial state, reference, disturbances and seed, and with
+the same belief of the plant ([controller.nominal], which defaults to [plant]). The file's own kind
+runs with the file's [controller] settings; every other kind with its own defaults (its table is
+replaced by { kind = K } and the belief). --set controller.<key> applies to the listed kinds that
+have that key (`twip controllers KIND` lists them) and is refused when none has it; other --set
+keys apply to every run.
 
 Writes DIR/<kind>/ (trajectory.csv, summary.json, scenario.toml, figures) for every kind,
 DIR/comparison.csv and DIR/comparison.json (one row per kind, summary.json's metric names) and
@@ -92,6 +94,33 @@ fn kinds(spec: &str) -> Result<Vec<&'static str>, BadInput> {
         return Err(BadInput("--controllers: name at least one controller kind (or `all`)".into()));
     }
     Ok(out)
+}
+
+/// Each `--set controller.KEY` must be a key of some compared kind (it applies to those only);
+/// `controller.kind` makes no sense here.
+fn check_overrides(set: &[String], kinds: &[&'static str]) -> Result<(), BadInput> {
+    let reg = twip_sim::kinds::Registry::builtin();
+    for arg in set {
+        let key = arg.split_once('=').map_or(arg.as_str(), |(k, _)| k).trim();
+        let Some(k) = key.strip_prefix("controller.") else { continue };
+        if k == "kind" {
+            return Err(BadInput(format!(
+                "--set {arg}: compare runs every kind of --controllers; set no kind"
+            )));
+        }
+        if !kinds.iter().any(|kind| reg.entry(kind).is_some_and(|e| e.accepts(k))) {
+            let takers: Vec<&str> = reg.entries().iter().filter(|e| e.accepts(k)).map(|e| e.name).collect();
+            return Err(BadInput(format!(
+                "--set {arg}: none of the compared kinds has the key `controller.{k}`{}",
+                if takers.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (kinds that do: {})", takers.join(", "))
+                }
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// One row of comparison.json: `rank`, `controller`, then the metrics under summary.json's names.
@@ -173,8 +202,9 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let set = &a.scenario_args.set;
     // The file as written must be a valid scenario (errors carry its own lines and keys); the
     // overrides are for the compared kinds, so they are checked per kind below.
-    Scenario::from_file(&a.scenario, &[])?;
+    let own_kind = Scenario::from_file(&a.scenario, &[])?.controller.kind();
     let kinds = kinds(&a.controllers)?;
+    check_overrides(set, &kinds)?;
     let scenarios = kinds
         .iter()
         .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
@@ -238,7 +268,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     write_atomic(&dir.join("comparison.json"), text.as_bytes())?;
     write_atomic(&dir.join("comparison.csv"), csv(&rows).as_bytes())?;
     if !a.no_plots {
-        write_overlay(&dir, &scenarios, &runs, &order)?;
+        write_overlay(&dir, &scenarios, &runs, &order, own_kind)?;
     }
 
     let name = scenarios.first().map_or_else(String::new, |s| s.name.clone());
@@ -249,7 +279,13 @@ pub fn run(a: CompareArgs) -> Result<()> {
 }
 
 /// `comparison.png/.svg`: every run in the response layout, in rank order.
-fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usize]) -> Result<()> {
+fn write_overlay(
+    dir: &Path,
+    scenarios: &[Scenario],
+    runs: &[Run],
+    order: &[usize],
+    own_kind: &str,
+) -> Result<()> {
     let series: Vec<(&str, &twip_sim::trajectory::Trajectory)> = order
         .iter()
         .filter_map(|&i| Some((scenarios.get(i)?.controller.kind(), runs.get(i)?.trajectory.as_ref()?)))
@@ -262,7 +298,10 @@ fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usiz
         .filter_map(|&i| runs.get(i).filter(|r| r.summary.fell).and(scenarios.get(i)))
         .map(|s| s.controller.kind())
         .collect();
-    let mut subtitle = format!("{} controllers, each with its own defaults", series.len());
+    let mut subtitle = format!(
+        "{} controllers: {own_kind} with the file's settings, the others with their own defaults",
+        series.len()
+    );
     if !fell.is_empty() {
         subtitle.push_str(&format!(" · fell: {}", fell.join(", ")));
     }

@@ -147,6 +147,16 @@ impl KindEntry {
     pub fn keys(&self) -> impl Iterator<Item = &'static KeyDoc> {
         self.key_groups.iter().flat_map(|g| g.iter())
     }
+
+    /// `true` when `key` (below `controller.`: `kp`, `fuzzy.e_scale`, `adapt`, `nominal.body_mass`)
+    /// is one of the kind's documented keys or a table of them.
+    #[must_use]
+    pub fn accepts(&self, key: &str) -> bool {
+        self.keys().any(|k| match k.key.strip_suffix('*') {
+            Some(prefix) => key.starts_with(prefix) || prefix.strip_suffix('.') == Some(key),
+            None => k.key == key || k.key.starts_with(&format!("{key}.")),
+        })
+    }
 }
 
 /// The built-in kinds, in the order `--controllers all` runs them.

@@ -9,12 +9,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 impl Scenario {
-    /// The scenario at `path` run with controller `kind` and that kind's defaults: the file's
-    /// `[controller]` table is replaced by `{ kind, nominal }` (only `[controller.nominal]`, the
-    /// belief, is kept, so one kind's keys never reach another), then the `--set` overrides apply.
-    /// Everything else (plant, start, reference, effects, seed) is the file's. This is what
-    /// `twip compare` runs. The scenario's `text` is the rewritten table, so that it reproduces
-    /// the run.
+    /// The scenario at `path` run with controller `kind`: the file's own kind keeps the file's
+    /// `[controller]` table; any other kind runs with its defaults and the file's belief (the
+    /// table is replaced by `{ kind, nominal }`, so one kind's keys never reach another). Of the
+    /// `--set` overrides, the `controller.*` ones apply to the kinds whose keys they are (a
+    /// comparison checks that each is some listed kind's), the rest to every kind. Everything else
+    /// (plant, start, reference, effects, seed) is the file's. This is what `twip compare` and
+    /// `twip roa --controllers` run. The scenario's `text` is the rewritten table, so that it
+    /// reproduces the run.
     pub fn from_file_for_kind(path: &Path, overrides: &[String], kind: &str) -> Result<Self, ScenarioError> {
         let (text, origin) = super::read_text(path)?;
         Self::load_for_kind(&text, &origin, path.parent(), overrides, kind)
@@ -46,7 +48,8 @@ impl Scenario {
     ) -> Result<Self, ScenarioError> {
         let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
         let (_, rewritten) = Self::table_for_kind(table, origin, kind)?;
-        let edits = edits_of(origin, overrides)?;
+        let mine: Vec<String> = overrides.iter().filter(|o| override_applies(kind, o)).cloned().collect();
+        let edits = edits_of(origin, &mine)?;
         // Loaded from the rewritten text, so that errors point into the text the run records.
         let (doc, spec) = parse_with_edits(&rewritten, origin, &edits)?;
         let source = Source {
@@ -65,12 +68,22 @@ impl Scenario {
         Self::table_for_kind(table, origin, kind).map(|(_, text)| text)
     }
 
-    /// The table with its `[controller]` replaced, and its text.
-    fn table_for_kind(
+    /// The table with its `[controller]` replaced (unless `kind` is the file's own), and its text.
+    pub(crate) fn table_for_kind(
         mut table: toml::Table,
         origin: &str,
         kind: &str,
     ) -> Result<(toml::Table, String), ScenarioError> {
+        let own = table
+            .get("controller")
+            .and_then(|c| c.get("kind"))
+            .map_or(Some(crate::kinds::DEFAULT_CONTROLLER), toml::Value::as_str);
+        if own == Some(kind) {
+            let text = toml::to_string(&table).map_err(|e| {
+                ScenarioError::at_key(origin, "controller", format!("cannot rewrite the table: {e}"))
+            })?;
+            return Ok((table, text));
+        }
         // The belief goes along to every kind that takes one (not to open loop).
         let takes_belief =
             Registry::builtin().entry(kind).is_none_or(|e| e.keys().any(|k| k.key == "nominal.*"));
@@ -86,5 +99,18 @@ impl Scenario {
             ScenarioError::at_key(origin, "controller", format!("cannot rewrite the table: {e}"))
         })?;
         Ok((table, text))
+    }
+}
+
+/// Whether the `--set` argument `arg` applies to a run of `kind`: a `controller.*` key only when
+/// it is one of the kind's keys (never `controller.kind`: the run's kind is fixed), anything
+/// else always.
+#[must_use]
+pub fn override_applies(kind: &str, arg: &str) -> bool {
+    let key = arg.split_once('=').map_or(arg, |(k, _)| k).trim();
+    match key.strip_prefix("controller.") {
+        None => true,
+        Some("kind") => false,
+        Some(k) => Registry::builtin().entry(kind).is_none_or(|e| e.accepts(k)),
     }
 }

@@ -17,6 +17,7 @@ pub(crate) mod validate;
 
 pub use edit::Edit;
 pub use error::ScenarioError;
+pub use for_kind::override_applies;
 
 use crate::kinds::{ControllerConfig, Registry};
 use crate::plant::{Actuation, Plant};
@@ -142,6 +143,26 @@ impl Scenario {
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
         let edits = overrides::edits_of(origin, overrides)?;
+        // `--set controller.kind=K` to another kind runs K with its defaults and the file's
+        // belief (the file's keys are for its own kind), as a comparison would.
+        let new_kind =
+            edits.iter().rev().find(|e| e.key() == "controller.kind").and_then(|e| e.value.as_str());
+        if let Some(kind) = new_kind {
+            let table: toml::Table =
+                toml::from_str(text).map_err(|e| overrides::toml_error(origin, text, &e))?;
+            let own = table.get("controller").and_then(|c| c.get("kind")).and_then(toml::Value::as_str);
+            if own.unwrap_or(crate::kinds::DEFAULT_CONTROLLER) != kind && registry.entry(kind).is_some() {
+                let (_, rewritten) = Self::table_for_kind(table, origin, kind)?;
+                let (doc, spec) = overrides::parse_with_edits(&rewritten, origin, &edits)?;
+                let source = Source {
+                    doc: Arc::new(doc),
+                    edits,
+                    dir: dir.map(PathBuf::from),
+                    registry: registry.clone(),
+                };
+                return Self::validated(&rewritten, origin, spec, source);
+            }
+        }
         let (doc, spec) = overrides::parse_with_edits(text, origin, &edits)?;
         let source =
             Source { doc: Arc::new(doc), edits, dir: dir.map(PathBuf::from), registry: registry.clone() };
