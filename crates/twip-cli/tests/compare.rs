@@ -113,7 +113,7 @@ fn compare_rejects_unknown_controllers() {
         assert_eq!(o.status.code(), Some(2), "{list}: {}", stderr(&o));
         assert!(stderr(&o).contains("--controllers"), "{}", stderr(&o));
     }
-    // A --set that a listed kind does not accept is bad input naming the key.
+    // A controller --set applies to the listed kinds that have the key (q: lqr, not pid) ...
     let o = twip(
         &dir,
         &[
@@ -124,11 +124,33 @@ fn compare_rejects_unknown_controllers() {
             "--set",
             "controller.q=[1,1,1,1]",
             "--out",
+            "ok",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lqr = std::fs::read_to_string(dir.join("ok/lqr/scenario.toml")).unwrap();
+    let pid = std::fs::read_to_string(dir.join("ok/pid/scenario.toml")).unwrap();
+    assert!(lqr.contains("controller.q=[1,1,1,1]") && !pid.contains("controller.q"), "{lqr}\n{pid}");
+    // ... and one no listed kind has is bad input naming the key and the kinds that have it.
+    let o = twip(
+        &dir,
+        &[
+            "compare",
+            sc.to_str().unwrap(),
+            "--controllers",
+            "lqr,pid",
+            "--set",
+            "controller.scaling=auto",
+            "--out",
             "res",
         ],
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("controller.q"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("controller.scaling") && stderr(&o).contains("adaptive_robust_fuzzy"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!dir.join("res").exists());
 }
 
