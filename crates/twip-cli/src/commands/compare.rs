@@ -96,33 +96,6 @@ fn kinds(spec: &str) -> Result<Vec<&'static str>, BadInput> {
     Ok(out)
 }
 
-/// Each `--set controller.KEY` must be a key of some compared kind (it applies to those only);
-/// `controller.kind` makes no sense here.
-fn check_overrides(set: &[String], kinds: &[&'static str]) -> Result<(), BadInput> {
-    let reg = twip_sim::kinds::Registry::builtin();
-    for arg in set {
-        let key = arg.split_once('=').map_or(arg.as_str(), |(k, _)| k).trim();
-        let Some(k) = key.strip_prefix("controller.") else { continue };
-        if k == "kind" {
-            return Err(BadInput(format!(
-                "--set {arg}: compare runs every kind of --controllers; set no kind"
-            )));
-        }
-        if !kinds.iter().any(|kind| reg.entry(kind).is_some_and(|e| e.accepts(k))) {
-            let takers: Vec<&str> = reg.entries().iter().filter(|e| e.accepts(k)).map(|e| e.name).collect();
-            return Err(BadInput(format!(
-                "--set {arg}: none of the compared kinds has the key `controller.{k}`{}",
-                if takers.is_empty() {
-                    String::new()
-                } else {
-                    format!(" (kinds that do: {})", takers.join(", "))
-                }
-            )));
-        }
-    }
-    Ok(())
-}
-
 /// One row of comparison.json: `rank`, `controller`, then the metrics under summary.json's names.
 fn row_json(rank: usize, s: &Summary) -> Value {
     let full = serde_json::to_value(s).unwrap_or(Value::Null);
@@ -204,10 +177,11 @@ pub fn run(a: CompareArgs) -> Result<()> {
     // overrides are for the compared kinds, so they are checked per kind below.
     let own_kind = Scenario::from_file(&a.scenario, &[])?.controller.kind();
     let kinds = kinds(&a.controllers)?;
-    check_overrides(set, &kinds)?;
+    let sets = twip_sim::scenario::overrides_for_kinds(&kinds, set).map_err(BadInput)?;
     let scenarios = kinds
         .iter()
-        .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
+        .zip(&sets)
+        .map(|(k, set)| Scenario::from_file_for_kind(&a.scenario, set, k))
         .collect::<Result<Vec<_>, _>>()?;
     for sc in &scenarios {
         super::print_notes(&sc.notes);

@@ -13,8 +13,9 @@ use twip_sim::study::{ArgError, Axis, Outcome, Roa, RoaCell, RoaError};
 /// Shown after `twip roa --help`.
 pub const AFTER_HELP: &str = "\
 Each grid cell is one run of the scenario with initial.theta and initial.theta_dot overridden (and
-controller.kind, for each of --controllers; the scenario's other [controller] keys must suit every
-kind named). A cell is RECOVERED when the run did not fall and |theta| < 0.05 rad at every control
+the controller, for each of --controllers, run as `twip compare` runs it: the file's own kind with
+the file's settings, any other with its defaults and the file's belief; a --set controller.<key>
+goes to the listed kinds that have the key). A cell is RECOVERED when the run did not fall and |theta| < 0.05 rad at every control
 sample of its last --hold seconds; its time_to_upright is the first sample from which |theta| stays
 below 0.05 rad to the end. Other outcomes: fell, not_upright (did not fall, not held upright at the
 end), error (invalid scenario or failed simulation).

@@ -15,8 +15,8 @@ impl Scenario {
     /// `--set` overrides, the `controller.*` ones apply to the kinds whose keys they are (a
     /// comparison checks that each is some listed kind's), the rest to every kind. Everything else
     /// (plant, start, reference, effects, seed) is the file's. This is what `twip compare` and
-    /// `twip roa --controllers` run. The scenario's `text` is the rewritten table, so that it
-    /// reproduces the run.
+    /// `twip roa --controllers` run (they split the overrides with [`overrides_for_kinds`]).
+    /// The scenario's `text` is the rewritten table, so that it reproduces the run.
     pub fn from_file_for_kind(path: &Path, overrides: &[String], kind: &str) -> Result<Self, ScenarioError> {
         let (text, origin) = super::read_text(path)?;
         Self::load_for_kind(&text, &origin, path.parent(), overrides, kind)
@@ -48,8 +48,7 @@ impl Scenario {
     ) -> Result<Self, ScenarioError> {
         let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
         let (_, rewritten) = Self::table_for_kind(table, origin, kind)?;
-        let mine: Vec<String> = overrides.iter().filter(|o| override_applies(kind, o)).cloned().collect();
-        let edits = edits_of(origin, &mine)?;
+        let edits = edits_of(origin, overrides)?;
         // Loaded from the rewritten text, so that errors point into the text the run records.
         let (doc, spec) = parse_with_edits(&rewritten, origin, &edits)?;
         let source = Source {
@@ -102,6 +101,33 @@ impl Scenario {
     }
 }
 
+/// The `--set` overrides of each of `kinds` (in order) for a run of several kinds: a
+/// `controller.*` override goes to the kinds that have the key (never `controller.kind`), any
+/// other to every kind. Errors name an override no listed kind has, and the kinds that do.
+pub fn overrides_for_kinds(kinds: &[&str], overrides: &[String]) -> Result<Vec<Vec<String>>, String> {
+    let reg = Registry::builtin();
+    for arg in overrides {
+        let key = arg.split_once('=').map_or(arg.as_str(), |(k, _)| k).trim();
+        let Some(k) = key.strip_prefix("controller.") else { continue };
+        if k == "kind" {
+            return Err(format!("--set {arg}: every listed kind runs; set no kind"));
+        }
+        if !kinds.iter().any(|kind| override_applies(kind, arg)) {
+            let takers: Vec<&str> = reg.entries().iter().filter(|e| e.accepts(k)).map(|e| e.name).collect();
+            let also = if takers.is_empty() {
+                String::new()
+            } else {
+                format!(" (kinds that do: {})", takers.join(", "))
+            };
+            return Err(format!("--set {arg}: none of the listed kinds has the key `controller.{k}`{also}"));
+        }
+    }
+    Ok(kinds
+        .iter()
+        .map(|kind| overrides.iter().filter(|o| override_applies(kind, o)).cloned().collect())
+        .collect())
+}
+
 /// Whether the `--set` argument `arg` applies to a run of `kind`: a `controller.*` key only when
 /// it is one of the kind's keys (never `controller.kind`: the run's kind is fixed), anything
 /// else always.
@@ -112,5 +138,27 @@ pub fn override_applies(kind: &str, arg: &str) -> bool {
         None => true,
         Some("kind") => false,
         Some(k) => Registry::builtin().entry(kind).is_none_or(|e| e.accepts(k)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn controller_overrides_go_to_the_kinds_that_have_the_key() {
+        let set: Vec<String> =
+            ["controller.q=[1,1,1,1]", "plant.body_mass=0.7", "controller.nominal.from=paper"]
+                .map(String::from)
+                .into();
+        let per = overrides_for_kinds(&["lqr", "pid", "open_loop"], &set).unwrap();
+        assert_eq!(per[0], set);
+        assert_eq!(per[1], [set[1].clone(), set[2].clone()]);
+        assert_eq!(per[2], [set[1].clone()]);
+        let err = overrides_for_kinds(&["lqr", "pid"], &["controller.scaling=auto".into()]).unwrap_err();
+        assert!(err.contains("controller.scaling") && err.contains("adaptive_robust_fuzzy"), "{err}");
+        assert!(overrides_for_kinds(&["lqr"], &["controller.kind=pid".into()]).is_err());
+        // A single kind's loading stays strict: a key it does not have is an error, not dropped.
+        assert!(Scenario::default_for_kind(&["controller.no_such_key=1".into()], "lqr").is_err());
     }
 }

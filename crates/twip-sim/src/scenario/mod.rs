@@ -17,7 +17,7 @@ pub(crate) mod validate;
 
 pub use edit::Edit;
 pub use error::ScenarioError;
-pub use for_kind::override_applies;
+pub use for_kind::{override_applies, overrides_for_kinds};
 
 use crate::kinds::{ControllerConfig, Registry};
 use crate::plant::{Actuation, Plant};

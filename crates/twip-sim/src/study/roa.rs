@@ -252,15 +252,19 @@ impl Roa {
             vec![(base.controller.kind().to_string(), base)]
         } else {
             let mut out = Vec::new();
-            // Each kind runs with its own defaults: the `[controller]` table is replaced by
-            // `{ kind, nominal }`, as `twip compare` does, so one kind's keys never reach another.
-            for kind in &spec.controllers {
+            // Each kind runs as `twip compare` runs it (the file's own kind with the file's
+            // settings, the others with their defaults and the belief); a `controller.*`
+            // override goes to the kinds that have the key.
+            let names: Vec<&str> = spec.controllers.iter().map(String::as_str).collect();
+            let sets = crate::scenario::overrides_for_kinds(&names, &spec.overrides)
+                .map_err(|reason| RoaError::Controller { kind: names.join(","), reason })?;
+            for (kind, set) in spec.controllers.iter().zip(&sets) {
                 let bad = |e: crate::ScenarioError| RoaError::Controller {
                     kind: kind.clone(),
                     reason: e.to_string(),
                 };
-                let sc = Scenario::from_toml_str_for_kind(&spec.text, &spec.origin, &spec.overrides, kind)
-                    .map_err(bad)?;
+                let sc =
+                    Scenario::from_toml_str_for_kind(&spec.text, &spec.origin, set, kind).map_err(bad)?;
                 out.push((kind.clone(), sc));
             }
             out
