@@ -11,12 +11,36 @@ use std::path::PathBuf;
 /// robot and task. Exit codes: 0 success, 2 bad input (the message names the file, line and key),
 /// 1 anything else.
 #[derive(Debug, Parser)]
-#[command(name = "twip", version, about, long_about, propagate_version = true)]
+#[command(name = "twip", version, about, long_about, propagate_version = true, after_help = AFTER_HELP)]
 pub struct Cli {
     /// What to do (default: run the built-in paper scenario).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
+
+/// Shown after `twip --help` and `twip -h`.
+const AFTER_HELP: &str = "\
+EXAMPLES (from the repository root, where scenarios/ is):
+  twip                                    the paper's Fig. 4 run into out/fig4: results, figures,
+                                          animation and report.html
+  twip simulate scenarios/fig4.toml --out out/heavy --set plant.body_mass=0.78
+  twip compare scenarios/compare-rest.toml --controllers all --out out/compare-rest
+  twip sweep scenarios/study-montecarlo-paper.toml --runs 1000 --seed 1 \\
+      --vary 'plant.body_mass=pct(30)' --out out/mc
+  twip roa scenarios/study-roa.toml --theta0 -0.8:0.8:33 --theta-dot0 -4:4:33 --out out/roa
+  twip lqr --q 10,10,1,0.1 --r 10
+  printf '0.25,0\\n0.75,0.3\\n' | twip fuzzy eval
+  twip fuzzy surface --plot out/surface.png
+  twip controllers pid                    a controller kind's keys and their defaults
+  twip help SUBCOMMAND                    a subcommand's options, with examples
+
+GETTING TWIP: `cargo install --path crates/twip-cli` puts `twip` in ~/.cargo/bin (on PATH after a
+rustup install); without installing, `cargo run --release -- ARGS` runs it from the checkout.
+
+OUTPUT FOLDERS (--out): created if missing; a folder that holds an earlier twip run is replaced
+file by file (its stale figures, animation and report go too); a folder with other files is refused
+unless --force. Every run's files appear together when it is done: a failed or interrupted
+(Ctrl-C) run leaves nothing behind.";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -83,6 +107,52 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
+/// `--force`: for every command that writes an output folder.
+#[derive(Debug, Args, Clone, Copy, Default)]
+pub struct ForceArgs {
+    /// Write into an output folder that holds files twip did not write: they are left alone, and
+    /// only twip's own files there are replaced.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Parses a count: digits (`_` allowed between them) or an exact power-of-ten form such as
+/// `1e6` or `2.5e3`.
+pub fn count(s: &str) -> Result<u64, String> {
+    let t: String = s.trim().chars().filter(|&c| c != '_').collect();
+    let bad = || format!("`{s}` is not a whole number (write it like 1000 or 1e3)");
+    let too_large = || format!("`{s}` is too large (at most {})", u64::MAX);
+    if t.starts_with('-') {
+        return Err(format!("`{s}` is negative; a count is 0 or more"));
+    }
+    let (mantissa, exp) = match t.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.strip_prefix('+').unwrap_or(e).parse::<i64>().map_err(|_| bad())?),
+        None => (t.as_str(), 0),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    if (int.is_empty() && frac.is_empty()) || !int.chars().chain(frac.chars()).all(|c| c.is_ascii_digit()) {
+        return Err(bad());
+    }
+    // The value is `digits` × 10^shift.
+    let mut digits = format!("{int}{frac}").trim_start_matches('0').to_string();
+    if digits.is_empty() {
+        return Ok(0);
+    }
+    let mut shift = exp - frac.len() as i64;
+    while shift < 0 && digits.ends_with('0') {
+        digits.pop();
+        shift += 1;
+    }
+    if shift < 0 {
+        return Err(format!("`{s}` is not a whole number"));
+    }
+    let mut v: u64 = digits.parse().map_err(|_| too_large())?;
+    for _ in 0..shift {
+        v = v.checked_mul(10).ok_or_else(too_large)?;
+    }
+    Ok(v)
+}
+
 /// `twip simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -97,6 +167,13 @@ pub struct SimulateArgs {
     /// Do not draw response.png/.svg and internals.png/.svg.
     #[arg(long)]
     pub no_plots: bool,
+    /// Keep every N-th control sample in trajectory.csv (and the last one), for long runs whose
+    /// full table would be large; the figures and summary.json still use every sample.
+    #[arg(long, value_name = "N", default_value = "1", value_parser = count)]
+    pub record_every: u64,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: ForceArgs,
 }
 
 /// `twip linearize`.
@@ -115,14 +192,21 @@ pub struct LinearizeArgs {
 /// `twip fuzzy ...`.
 #[derive(Debug, Subcommand)]
 pub enum FuzzyCommand {
-    /// Read CSV `e_n,de_n` (file or standard input; a header line is optional), write CSV
-    /// `e_n,de_n,u_n` to standard output. Inputs are clamped to [-1, 1].
+    /// Read CSV `e_n,de_n` (file or standard input), write CSV `e_n,de_n,u_n` to standard
+    /// output. Inputs are clamped to [-1, 1].
+    ///
+    /// Every line is two numbers `e_n,de_n`, except: the first line is a header when both its
+    /// fields are names (start with a letter or `_`, like `e_n,de_n`); blank lines and lines
+    /// starting with `#` are skipped. Any other line is an error naming its line number (exit 2),
+    /// and so is an input without rows.
     ///
     /// Example: printf '0.25,0\n0.75,0.3\n' | twip fuzzy eval
     Eval(FuzzyEvalArgs),
-    /// Tabulate the control surface on an N x N grid over [-1, 1]^2 as CSV `e_n,de_n,u_n`.
+    /// Tabulate the control surface on an N x N grid over [-1, 1]^2 as CSV `e_n,de_n,u_n`, or
+    /// draw it.
     ///
-    /// Example: twip fuzzy surface --grid 41 --out surface.csv
+    /// Examples: twip fuzzy surface --grid 41 --out out/surface.csv;
+    /// twip fuzzy surface --plot out/surface.png
     Surface(FuzzySurfaceArgs),
 }
 
@@ -155,13 +239,15 @@ pub struct FuzzySurfaceArgs {
     /// Grid points per axis (2..=2001).
     #[arg(long, default_value_t = 41)]
     pub grid: usize,
-    /// Output CSV file (default: standard output).
+    /// Output CSV file; `-` is standard output, the default without --plot (with --plot and no
+    /// --out, only the figure is written).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Defuzzification method.
     #[arg(long, value_enum, default_value_t)]
     pub defuzz: Defuzz,
-    /// Also draw the surface as a heatmap with contours into FILE (.png or .svg).
+    /// Draw the surface as a heatmap with contours into FILE (.png or .svg; its folder is created
+    /// if missing).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
 }
@@ -171,21 +257,21 @@ pub struct FuzzySurfaceArgs {
 pub struct AnimateArgs {
     /// A run directory (with trajectory.csv; summary.json and scenario.toml are used if present).
     pub dir: PathBuf,
-    /// Output GIF (default DIR/robot.gif).
+    /// Output GIF, a `.gif` file (default DIR/robot.gif).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
     /// Simulated seconds per second of animation (1 = real time).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Frames per second (1..=50); runs longer than 600 frames are sampled more coarsely.
     #[arg(long, default_value_t = 25)]
     pub fps: u32,
     /// Wheel radius r in metres (default: from DIR/scenario.toml, else 0.03).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub wheel_radius: Option<f64>,
     /// Axle to body centre of mass l in metres; the body is drawn as a rod of length 2l
     /// (default: from DIR/scenario.toml, else 0.15).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub body_length: Option<f64>,
 }
 

@@ -2,6 +2,7 @@
 
 mod cli;
 mod commands;
+mod interrupt;
 mod output;
 mod plot;
 
@@ -39,6 +40,7 @@ fn quiet_on_broken_pipe() {
 
 fn main() -> ExitCode {
     quiet_on_broken_pipe();
+    interrupt::install();
     let args = cli::parse();
     match commands::run(args) {
         Ok(()) => ExitCode::SUCCESS,
@@ -51,9 +53,16 @@ fn main() -> ExitCode {
                 return ExitCode::from(141);
             }
             let bad = e.chain().any(|c| c.is::<BadInput>() || c.is::<twip_sim::ScenarioError>());
-            eprintln!("error: {e}");
+            // A cause whose text the message already says (an OS error quoted in it) is not
+            // repeated.
+            let mut said = e.to_string();
+            eprintln!("error: {said}");
             for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
+                let text = cause.to_string();
+                if !said.contains(&text) {
+                    eprintln!("  caused by: {text}");
+                    said.push_str(&text);
+                }
             }
             if bad { ExitCode::from(2) } else { ExitCode::from(1) }
         }

@@ -2,7 +2,7 @@
 
 use crate::BadInput;
 use crate::cli::AnimateArgs;
-use crate::output::write_atomic;
+use crate::output::write_file;
 use crate::plot::robot::{self, Animation};
 use anyhow::{Context, Result};
 use std::path::Path;
@@ -71,6 +71,15 @@ fn geometry(dir: &Path, summary: Option<&serde_json::Value>) -> Option<(f64, f64
 
 /// `twip animate`.
 pub fn run(a: AnimateArgs) -> Result<()> {
+    if let Some(o) = &a.out
+        && !o.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+    {
+        return Err(BadInput(format!(
+            "--out {}: the animation is a GIF; give a file name ending in .gif",
+            o.display()
+        ))
+        .into());
+    }
     let csv_path = a.dir.join("trajectory.csv");
     let text = std::fs::read_to_string(&csv_path)
         .map_err(|e| BadInput(format!("cannot read {}: {e}", csv_path.display())))?;
@@ -114,7 +123,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
     anim.fps = a.fps;
     let out = a.out.unwrap_or_else(|| a.dir.join("robot.gif"));
     let bytes = robot::gif(&anim)?;
-    write_atomic(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;
+    write_file(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;
     println!("animation:    {} ({} kB)", out.display(), bytes.len().div_ceil(1024));
     Ok(())
 }

@@ -2,7 +2,7 @@
 
 use super::{figures, write_run};
 use crate::BadInput;
-use crate::output::{ensure_dir, write_atomic};
+use crate::output::{OutDir, write_atomic};
 use crate::plot::{self, Meta};
 use anyhow::{Context, Result};
 use clap::Args;
@@ -33,6 +33,9 @@ pub struct CompareArgs {
     /// Scenario overrides, applied to every run after the controller table is replaced.
     #[command(flatten)]
     pub scenario_args: crate::cli::ScenarioArgs,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: crate::cli::ForceArgs,
 }
 
 /// Help text after the options.
@@ -179,6 +182,11 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .iter()
         .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
         .collect::<Result<Vec<_>, _>>()?;
+    let dest = a.out.clone().unwrap_or_else(|| {
+        let stem = a.scenario.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+        PathBuf::from("out").join(format!("compare-{stem}"))
+    });
+    let out = OutDir::prepare(&dest, a.force.force)?;
     // One thread per controller; results in the order of `kinds`.
     let runs: Vec<Run> = std::thread::scope(|scope| {
         let handles: Vec<_> =
@@ -200,11 +208,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .collect::<Result<Vec<_>>>()
     })?;
 
-    let dir = a.out.clone().unwrap_or_else(|| {
-        let stem = a.scenario.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
-        PathBuf::from("out").join(format!("compare-{stem}"))
-    });
-    ensure_dir(&dir)?;
+    let dir = out.path();
     // Per-controller directories in parallel too (drawing the figures dominates).
     std::thread::scope(|scope| {
         let handles: Vec<_> = scenarios
@@ -213,7 +217,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .map(|(sc, run)| {
                 let sub = dir.join(sc.controller.kind());
                 scope.spawn(move || -> Result<()> {
-                    write_run(&sub, sc, run).with_context(|| format!("writing {}", sub.display()))?;
+                    write_run(&sub, sc, run, 1).with_context(|| format!("writing {}", sub.display()))?;
                     figures::write_scenario(&sub, sc)?;
                     if !a.no_plots {
                         figures::write_figures(&sub, sc, run)?;
@@ -235,13 +239,14 @@ pub fn run(a: CompareArgs) -> Result<()> {
     write_atomic(&dir.join("comparison.json"), text.as_bytes())?;
     write_atomic(&dir.join("comparison.csv"), csv(&rows).as_bytes())?;
     if !a.no_plots {
-        write_overlay(&dir, &scenarios, &runs, &order)?;
+        write_overlay(dir, &scenarios, &runs, &order)?;
     }
+    out.commit()?;
 
     let name = scenarios.first().map_or_else(String::new, |s| s.name.clone());
     println!("## {name}\n");
     print!("{}", markdown(&ranked));
-    println!("\nresults in: {}", dir.display());
+    println!("\nresults in: {}", dest.display());
     Ok(())
 }
 

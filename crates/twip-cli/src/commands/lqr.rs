@@ -18,7 +18,7 @@ pub struct LqrArgs {
     /// built-in scenario, whose belief is the paper's robot).
     pub scenario: Option<PathBuf>,
     /// Diagonal of the state weight Q for [x, theta, x_dot, theta_dot] (four numbers ≥ 0).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "Q1,Q2,Q3,Q4")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_name = "Q1,Q2,Q3,Q4")]
     pub q: Option<Vec<f64>>,
     /// Input weight r (> 0).
     #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]

@@ -2,7 +2,7 @@
 
 use super::sweep::{print_summary, write_summary};
 use crate::BadInput;
-use crate::output::{command_line, ensure_dir, write_atomic};
+use crate::output::{OutDir, command_line, write_atomic};
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -29,6 +29,9 @@ pub struct MergeArgs {
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: crate::cli::ForceArgs,
 }
 
 /// `twip merge`.
@@ -48,10 +51,12 @@ pub fn run(a: MergeArgs) -> Result<()> {
         });
     }
     let merged = merge_shards(&shards, &command_line()).map_err(|e| BadInput(e.to_string()))?;
-    ensure_dir(&a.out)?;
-    write_atomic(&a.out.join("runs.csv"), merged.runs_csv.as_bytes()).context("writing runs.csv")?;
-    write_summary(&a.out, &merged.summary)?;
-    super::study_plots::sweep_figures(&a.out, &merged.rows, "merged sweep")?;
+    let out = OutDir::prepare(&a.out, a.force.force)?;
+    let stage = out.path();
+    write_atomic(&stage.join("runs.csv"), merged.runs_csv.as_bytes()).context("writing runs.csv")?;
+    write_summary(stage, &merged.summary)?;
+    super::study_plots::sweep_figures(stage, &merged.rows, "merged sweep")?;
+    out.commit()?;
     print_summary(&a.out, &merged.summary);
     Ok(())
 }

@@ -17,10 +17,11 @@ pub mod sweep;
 
 use crate::BadInput;
 use crate::cli::{Cli, Command};
-use crate::output::{command_line, ensure_dir, write_atomic};
+use crate::output::{command_line, ensure_dir, write_atomic, write_atomic_with};
 use anyhow::Result;
 use serde_json::json;
 use std::path::Path;
+use twip_sim::trajectory::Trajectory;
 use twip_sim::{Run, Scenario, run_scenario};
 
 /// Dispatches a parsed command line.
@@ -54,13 +55,18 @@ pub fn run_checked(sc: &Scenario) -> Result<Run> {
     })
 }
 
-/// Writes `trajectory.csv` and `summary.json` of a run into `dir`.
-pub fn write_run(dir: &Path, sc: &Scenario, run: &Run) -> Result<()> {
+/// Above this size (bytes) `trajectory.csv` comes with a warning and a `--record-every` hint.
+pub const LARGE_CSV: u64 = 100_000_000;
+
+/// Writes `trajectory.csv` (every `every`-th row and the last) and `summary.json` of a run into
+/// `dir`; warns on standard error when the CSV is large.
+pub fn write_run(dir: &Path, sc: &Scenario, run: &Run, every: u64) -> Result<()> {
     ensure_dir(dir)?;
     if let Some(tr) = &run.trajectory {
-        let mut buf = Vec::with_capacity(tr.len() * 96);
-        tr.write_csv(&mut buf)?;
-        write_atomic(&dir.join("trajectory.csv"), &buf)?;
+        let kept = decimated(tr, every);
+        let tr = kept.as_ref().unwrap_or(tr);
+        warn_if_large(tr, every);
+        write_atomic_with(&dir.join("trajectory.csv"), |w| tr.write_csv(w))?;
     }
     let mut summary = serde_json::to_value(&run.summary)?;
     if let Some(obj) = summary.as_object_mut() {
@@ -72,6 +78,55 @@ pub fn write_run(dir: &Path, sc: &Scenario, run: &Run) -> Result<()> {
     let mut text = serde_json::to_string_pretty(&summary)?;
     text.push('\n');
     write_atomic(&dir.join("summary.json"), text.as_bytes())
+}
+
+/// Rows `0, every, 2·every, ...` and the last row of `tr` (`None` for `every <= 1`: all of them).
+fn decimated(tr: &Trajectory, every: u64) -> Option<Trajectory> {
+    let every = usize::try_from(every).unwrap_or(usize::MAX);
+    if every <= 1 {
+        return None;
+    }
+    let mut out = Trajectory::new(tr.columns().to_vec());
+    out.reserve_rows(tr.len() / every + 2);
+    for (i, row) in tr.rows().enumerate() {
+        if i % every == 0 || i + 1 == tr.len() {
+            out.push(row);
+        }
+    }
+    Some(out)
+}
+
+/// The size `tr.write_csv` will write, estimated from its first rows.
+fn csv_size(tr: &Trajectory) -> u64 {
+    let sample = tr.len().min(200);
+    let mut head = Vec::new();
+    let mut part = Trajectory::new(tr.columns().to_vec());
+    for row in tr.rows().take(sample) {
+        part.push(row);
+    }
+    let _ = part.write_csv(&mut head);
+    let header = tr.columns().join(",").len() as u64 + 1;
+    let per_row = (head.len() as u64).saturating_sub(header) as f64 / sample.max(1) as f64;
+    header + (per_row * tr.len() as f64) as u64
+}
+
+fn warn_if_large(tr: &Trajectory, every: u64) {
+    let size = csv_size(tr);
+    if size <= LARGE_CSV {
+        return;
+    }
+    // The smallest 1-2-5 step that brings it to about 50 MB.
+    let need = size.div_ceil(50_000_000).saturating_mul(every.max(1));
+    let step =
+        (0..19).flat_map(|k| [1u64, 2, 5].map(|m| m * 10u64.pow(k))).find(|&n| n >= need).unwrap_or(need);
+    let smaller = size as f64 * every.max(1) as f64 / step as f64;
+    eprintln!(
+        "warning: trajectory.csv will be about {} MB ({} rows of {} columns); --record-every {step} keeps one control sample in {step} (about {:.0} MB)",
+        size / 1_000_000,
+        tr.len(),
+        tr.columns().len(),
+        smaller / 1e6
+    );
 }
 
 pub fn print_summary(dir: &Path, run: &Run) {

@@ -7,7 +7,7 @@
 
 use crate::BadInput;
 use crate::cli::ReportArgs;
-use crate::output::write_atomic;
+use crate::output::{write_atomic, write_file};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -21,7 +21,7 @@ pub fn run(a: ReportArgs) -> Result<()> {
     Ok(())
 }
 
-/// Writes the report of `dir` to `out`; returns `out`.
+/// Writes the report of `dir` to `out` (creating its folder if missing); returns `out`.
 pub fn write(dir: &Path, out: &Path) -> Result<PathBuf> {
     if !dir.is_dir() {
         return Err(BadInput(format!(
@@ -30,9 +30,17 @@ pub fn write(dir: &Path, out: &Path) -> Result<PathBuf> {
         ))
         .into());
     }
-    let html = render(dir, out)?;
-    write_atomic(out, html.as_bytes()).with_context(|| format!("writing the report {}", out.display()))?;
+    let html = render_as(dir, out, dir)?;
+    write_file(out, html.as_bytes()).with_context(|| format!("writing the report {}", out.display()))?;
     Ok(out.to_path_buf())
+}
+
+/// Writes the report of a results folder still being written (`dir`, its staging folder) that
+/// will be `shown` once in place.
+pub fn write_staged(dir: &Path, shown: &Path) -> Result<()> {
+    let out = dir.join("report.html");
+    let html = render_as(dir, &out, shown)?;
+    write_atomic(&out, html.as_bytes()).with_context(|| format!("writing the report {}", out.display()))
 }
 
 /// Standard base64 (RFC 4648, with padding).
@@ -155,7 +163,10 @@ fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
 
 fn subdirs(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| rd.flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect())
+        .map(|rd| {
+            // Hidden folders are twip's staging areas (or not results at all).
+            rd.flatten().map(|e| e.path()).filter(|p| p.is_dir() && !name_of(p).starts_with('.')).collect()
+        })
         .unwrap_or_default();
     v.sort();
     v
@@ -356,7 +367,13 @@ m.textContent=ok+' of '+im.length+' images shown.';});})();
 ";
 
 /// The report's HTML for `dir` (the report file itself, `out`, is skipped if it is inside).
+#[cfg(test)]
 pub fn render(dir: &Path, out: &Path) -> Result<String> {
+    render_as(dir, out, dir)
+}
+
+/// [`render`] of `dir`, naming it `shown`.
+fn render_as(dir: &Path, out: &Path, shown: &Path) -> Result<String> {
     let summary = read_json(&dir.join("summary.json"));
     let comparison = read_json(&dir.join("comparison.json"));
     let scenario = std::fs::read_to_string(dir.join("scenario.toml")).ok();
@@ -372,15 +389,15 @@ pub fn render(dir: &Path, out: &Path) -> Result<String> {
     };
     let get = |k: &str| summary_ok.and_then(|s| s.get(k)).and_then(Value::as_str).map(str::to_string);
     let title = get("name").unwrap_or_else(|| {
-        let n = dir.canonicalize().ok().as_deref().map(name_of).unwrap_or_default();
-        if n.is_empty() { dir.display().to_string() } else { n }
+        let n = shown.canonicalize().ok().as_deref().map(name_of).unwrap_or_default();
+        if n.is_empty() { shown.display().to_string() } else { n }
     });
 
     let mut body = String::new();
     let mut nav: Vec<(&str, &str)> = Vec::new();
     let _ = writeln!(body, "<header><h1>{}</h1>", escape(&title));
     let mut meta =
-        vec![format!("twip {} report of <code>{}</code>", kind, escape(&dir.display().to_string()))];
+        vec![format!("twip {} report of <code>{}</code>", kind, escape(&shown.display().to_string()))];
     if let Some(v) = get("scenario") {
         meta.push(format!("scenario <code>{}</code>", escape(&v)));
     }

@@ -1,9 +1,9 @@
 //! `twip roa`: regions of attraction over initial tilt × tilt rate, per controller.
 
-use super::sweep::{progress_bar, read_scenario};
+use super::sweep::{finish_progress, progress_bar, read_scenario};
 use crate::BadInput;
 use crate::cli::ScenarioArgs;
-use crate::output::{command_line, ensure_dir, write_atomic};
+use crate::output::{OutDir, command_line, write_atomic};
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -23,8 +23,10 @@ OUTPUT (in --out DIR):
   roa.csv        controller, theta0, theta_dot0, outcome, time_to_upright, error (one line per cell)
   summary.json   the fraction of the grid recovered per controller, and the settings
 
-Both are written when every cell is done (temporary names, then renamed): an interrupted study
-leaves neither behind.
+Every file is written when every cell is done, and they appear together: an interrupted study
+(Ctrl-C) leaves none behind. --out is checked before the first cell; a folder of an earlier twip
+run is replaced (a folder with other files needs --force). At most 4,000,000 cells
+(controllers × theta0 points × theta_dot0 points).
 
 EXAMPLES:
   twip roa scenarios/study-roa.toml --theta0=-0.8:0.8:33 --theta-dot0=-4:4:33 --out out/roa
@@ -49,7 +51,7 @@ pub struct RoaArgs {
     #[command(flatten)]
     pub scenario_args: ScenarioArgs,
     /// Seconds the run must end upright for to count as recovered.
-    #[arg(long, value_name = "SECONDS", default_value_t = 1.0)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 1.0, allow_negative_numbers = true)]
     pub hold: f64,
     /// Worker threads (0: one per core).
     #[arg(long, value_name = "T", default_value_t = 0)]
@@ -60,7 +62,14 @@ pub struct RoaArgs {
     /// Skip the outcome maps.
     #[arg(long)]
     pub no_plots: bool,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: crate::cli::ForceArgs,
 }
+
+/// The most cells of one study (controllers × theta0 × theta_dot0): every cell is kept in
+/// memory, and 2000 × 2000 cells take hours already.
+pub const MAX_CELLS: u64 = 4_000_000;
 
 fn axis(flag: &str, s: &str) -> Result<Axis> {
     s.parse().map_err(|e: ArgError| BadInput(format!("{flag} {e}")).into())
@@ -72,6 +81,20 @@ pub fn run(a: RoaArgs) -> Result<()> {
     let theta_dot0 = axis("--theta-dot0", &a.theta_dot0)?;
     let controllers: Vec<String> =
         a.controllers.iter().map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect();
+    let cells = [theta0.points, theta_dot0.points, controllers.len().max(1)]
+        .iter()
+        .try_fold(1u64, |acc, &n| acc.checked_mul(n as u64))
+        .filter(|&c| c <= MAX_CELLS);
+    if cells.is_none() {
+        return Err(BadInput(format!(
+            "--theta0 {} × --theta-dot0 {} × {} controller(s) is more than {MAX_CELLS} cells (2000 × 2000); every cell is a run kept in memory: use fewer points",
+            theta0.points,
+            theta_dot0.points,
+            controllers.len().max(1)
+        ))
+        .into());
+    }
+    super::sweep::check_threads(a.threads)?;
     let spec = RoaSpec {
         text: read_scenario(&a.scenario)?,
         origin: a.scenario.display().to_string(),
@@ -85,19 +108,21 @@ pub fn run(a: RoaArgs) -> Result<()> {
         RoaError::Threads(_) => anyhow::Error::new(e),
         other => BadInput(other.to_string()).into(),
     })?;
+    let out = OutDir::prepare(&a.out, a.force.force)?;
     let pb = progress_bar(roa.len() as u64, "cells");
     let cells = roa.run(a.threads, &|_, _| pb.inc(1))?;
-    pb.finish_and_clear();
+    finish_progress(&pb);
     let summary = roa.summary(&command_line(), &cells);
-    ensure_dir(&a.out)?;
-    write_atomic(&a.out.join("roa.csv"), roa_csv(&cells).as_bytes()).context("writing roa.csv")?;
+    let stage = out.path();
+    write_atomic(&stage.join("roa.csv"), roa_csv(&cells).as_bytes()).context("writing roa.csv")?;
     let mut text = serde_json::to_string_pretty(&summary)?;
     text.push('\n');
-    write_atomic(&a.out.join("summary.json"), text.as_bytes()).context("writing summary.json")?;
+    write_atomic(&stage.join("summary.json"), text.as_bytes()).context("writing summary.json")?;
     if !a.no_plots {
         let title = a.scenario.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        super::study_plots::roa_figures(&a.out, &cells, &theta0.values(), &theta_dot0.values(), &title)?;
+        super::study_plots::roa_figures(stage, &cells, &theta0.values(), &theta_dot0.values(), &title)?;
     }
+    out.commit()?;
 
     println!(
         "{:<24} {:>6} {:>9} {:>9} {:>11} {:>6} {:>6}",

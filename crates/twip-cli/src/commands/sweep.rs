@@ -2,7 +2,7 @@
 
 use crate::BadInput;
 use crate::cli::ScenarioArgs;
-use crate::output::{command_line, ensure_dir, write_atomic};
+use crate::output::{OutDir, command_line, write_atomic};
 use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressState, ProgressStyle};
@@ -31,8 +31,10 @@ OUTPUT (in --out DIR):
   summary.json   success rate with a 95 % Wilson interval, percentiles of each metric over the
                  successful runs, and the settings (scenario hash, seed, runs, --vary, --set, version)
 
-Both files are written when every run is done, each to a temporary name and then renamed: an
-interrupted sweep (Ctrl-C) leaves no runs.csv or summary.json behind, never a partial one.
+Every file is written when every run is done, and they appear together: an interrupted sweep
+(Ctrl-C) leaves no runs.csv or summary.json behind, never a partial one. --out is checked before
+the first run; a folder of an earlier twip run is replaced (a folder with other files needs
+--force). --runs is at most 10^7 (all shards together): every row is kept in memory.
 
 SHARDS: --shard k/n runs the k-th of n contiguous blocks of run indices; k is 0-based (0 <= k < n),
 like Slurm array and Kubernetes Indexed Job indices. Join the shard directories with `twip merge`
@@ -51,8 +53,8 @@ EXAMPLES:
 pub struct SweepArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Number of runs in the whole sweep (all shards together).
-    #[arg(long, value_name = "N")]
+    /// Number of runs in the whole sweep (all shards together), 1 to 10^7 (`1e5` may be written).
+    #[arg(long, value_name = "N", value_parser = crate::cli::count)]
     pub runs: u64,
     /// Seed of the draws.
     #[arg(long, value_name = "S", default_value_t = 0)]
@@ -63,11 +65,11 @@ pub struct SweepArgs {
     /// Scenario overrides applied to every run (before the varied values).
     #[command(flatten)]
     pub scenario_args: ScenarioArgs,
-    /// Worker threads (0: one per core).
+    /// Worker threads (0: one per core; at most 1024).
     #[arg(long, value_name = "T", default_value_t = 0)]
     pub threads: usize,
     /// Run only shard k of n (k 0-based, 0 <= k < n).
-    #[arg(long, value_name = "k/n", default_value = "0/1")]
+    #[arg(long, value_name = "k/n", default_value = "0/1", allow_hyphen_values = true)]
     pub shard: String,
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR")]
@@ -75,14 +77,36 @@ pub struct SweepArgs {
     /// Skip the histograms and the settling-time ECDF.
     #[arg(long)]
     pub no_plots: bool,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: crate::cli::ForceArgs,
+}
+
+/// The most runs of one sweep: every run's row is kept in memory (about 0.5 kB each, and `twip
+/// merge` holds the rows of all shards), and runs.csv is built whole.
+pub const MAX_RUNS: u64 = 10_000_000;
+
+/// The most worker threads.
+pub const MAX_THREADS: usize = 1024;
+
+/// Checks `--threads` (exit 2 above [`MAX_THREADS`]).
+pub fn check_threads(threads: usize) -> Result<(), BadInput> {
+    if threads > MAX_THREADS {
+        return Err(BadInput(format!(
+            "--threads {threads}: at most {MAX_THREADS} worker threads (0: one per core)"
+        )));
+    }
+    Ok(())
 }
 
 /// A progress bar on standard error with rate and ETA, hidden unless standard error is a terminal.
+/// It is the line a signal ends ([`crate::interrupt`]) until `finish_progress`.
 pub fn progress_bar(total: u64, unit: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
     let pb = ProgressBar::new(total);
+    crate::interrupt::set_progress(Some((pb.clone(), unit.to_string())));
     let template = format!("{{elapsed_precise}} {{wide_bar}} {{pos}}/{{len}} {unit}  {{rate}}  ETA {{eta}}");
     if let Ok(style) = ProgressStyle::with_template(&template) {
         let rate = |s: &ProgressState, w: &mut dyn std::fmt::Write| {
@@ -91,6 +115,12 @@ pub fn progress_bar(total: u64, unit: &str) -> ProgressBar {
         pb.set_style(style.with_key("rate", rate).progress_chars("=> "));
     }
     pb
+}
+
+/// Clears the progress line (the work is done).
+pub fn finish_progress(pb: &ProgressBar) {
+    crate::interrupt::set_progress(None);
+    pb.finish_and_clear();
 }
 
 /// Reads a scenario file's text (exit 2 if it cannot be read).
@@ -115,6 +145,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
         .map(|v| v.parse::<VarySpec>())
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| BadInput(e.to_string()))?;
+    if a.runs > MAX_RUNS {
+        return Err(BadInput(format!(
+            "--runs {}: at most {MAX_RUNS} runs (10^7) per sweep, all shards together: every run's row is kept in memory, here and in `twip merge`",
+            a.runs
+        ))
+        .into());
+    }
+    check_threads(a.threads)?;
     let text = read_scenario(&a.scenario)?;
     let spec = SweepSpec {
         text,
@@ -126,18 +164,20 @@ pub fn run(a: SweepArgs) -> Result<()> {
         shard,
     };
     let sweep = Sweep::new(spec).map_err(bad)?;
+    let out = OutDir::prepare(&a.out, a.force.force)?;
     let range = sweep.range();
     let pb = progress_bar(range.end - range.start, "runs");
     let rows = sweep.run(a.threads, &|_, _| pb.inc(1)).map_err(bad)?;
-    pb.finish_and_clear();
+    finish_progress(&pb);
     let summary = sweep.summary(&command_line(), &rows);
-    ensure_dir(&a.out)?;
-    write_atomic(&a.out.join("runs.csv"), sweep.runs_csv(&rows).as_bytes()).context("writing runs.csv")?;
-    write_summary(&a.out, &summary)?;
+    let stage = out.path();
+    write_atomic(&stage.join("runs.csv"), sweep.runs_csv(&rows).as_bytes()).context("writing runs.csv")?;
+    write_summary(stage, &summary)?;
     if !a.no_plots {
         let title = a.scenario.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        super::study_plots::sweep_figures(&a.out, &rows, &title)?;
+        super::study_plots::sweep_figures(stage, &rows, &title)?;
     }
+    out.commit()?;
     print_summary(&a.out, &summary);
     Ok(())
 }

@@ -117,11 +117,19 @@ pub(super) fn validate(
     let dt = ctx.positive("simulation.dt", s.dt, 1e-3)?;
     let control_period = ctx.positive("simulation.control_period", s.control_period, dt.max(1e-3))?;
     let ratio = control_period / dt;
-    if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+    if ratio < 1.0 - 1e-9 {
         return Err(ctx.err(
             "simulation.control_period",
             format!(
-                "must be a whole multiple of simulation.dt (got control_period = {control_period}, dt = {dt})"
+                "is smaller than simulation.dt (control_period = {control_period} s < dt = {dt} s); the plant advances in steps of dt between control samples, so control_period must be dt or a whole multiple of it: lower dt or raise control_period"
+            ),
+        ));
+    }
+    if (ratio - ratio.round()).abs() > 1e-6 * ratio {
+        return Err(ctx.err(
+            "simulation.control_period",
+            format!(
+                "must be a whole multiple of simulation.dt (control_period = {control_period} s is {ratio:.4} × dt = {dt} s)"
             ),
         ));
     }

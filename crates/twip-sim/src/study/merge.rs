@@ -168,7 +168,8 @@ pub fn merge_shards(shards: &[ShardData], command: &str) -> Result<Merged, Merge
         .iter()
         .map(|v| v.split_once('=').map_or(v.as_str(), |(k, _)| k).trim().to_string())
         .collect();
-    let mut rows = Vec::with_capacity(usize::try_from(base.runs).unwrap_or(0));
+    // A capacity hint only: `runs` comes from a file, so a huge value must not allocate up front.
+    let mut rows = Vec::with_capacity(usize::try_from(base.runs).unwrap_or(0).min(1 << 20));
     let mut dirs = Vec::with_capacity(parsed.len());
     for j in by_index.values() {
         let (s, _, shard) = &parsed[*j];
