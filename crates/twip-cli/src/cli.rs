@@ -260,7 +260,7 @@ pub struct AnimateArgs {
     /// Output GIF, a `.gif` file (default DIR/robot.gif).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
-    /// Simulated seconds per second of animation (1 = real time).
+    /// Simulated seconds per second of animation (1 = real time; 0.001 to 1000).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Frames per second (1..=50); runs longer than 600 frames are sampled more coarsely.

@@ -8,8 +8,9 @@
 //! - the instruction counter is calibrated (a hand-counted block measures right),
 //! - the minimal example of `docs/EMBEDDED.md` runs.
 //!
-//! Without `qemu-system-arm` or the `thumbv7em-none-eabihf` standard library the test prints
-//! `skipped: ...` and passes, unless the variable `CI` is set: then it fails.
+//! Without `qemu-system-arm` or the `thumbv7em-none-eabihf` standard library the test says
+//! `SKIPPED ...` on the real standard error (shown in the normal `cargo test` output) and passes,
+//! unless `CI=true` (as `.ci/run` runs): then it fails.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -72,12 +73,15 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
 }
 
-/// Skips (prints and returns `true`) or, on CI, fails.
+/// Skips (says so and returns `true`) or, on CI (`CI` set to anything but empty, `0` or
+/// `false`), fails. The line is written to the process's standard error itself: the test harness
+/// captures `println!`/`eprintln!` of a passing test, not a write to the stream.
 fn missing(what: &str) -> bool {
-    if std::env::var_os("CI").is_some() {
-        panic!("{what} (CI is set, so this is a failure; .ci/run installs it)");
-    }
-    println!("skipped: {what}");
+    use std::io::Write;
+    let ci = std::env::var("CI")
+        .is_ok_and(|v| !matches!(v.trim().to_ascii_lowercase().as_str(), "" | "0" | "false"));
+    assert!(!ci, "{what} (CI is set, so this is a failure; .ci/run installs it)");
+    let _ = writeln!(std::io::stderr(), "SKIPPED firmware_qemu: {what} (under CI=true this fails)");
     true
 }
 

@@ -116,6 +116,13 @@ pub fn run(a: AnimateArgs) -> Result<()> {
     if !(a.speed > 0.0 && a.speed.is_finite()) {
         return Err(BadInput(format!("--speed must be positive (got {})", a.speed)).into());
     }
+    if !(1e-3..=1e3).contains(&a.speed) {
+        return Err(BadInput(format!(
+            "--speed must be between 0.001 (slow motion) and 1000 simulated seconds per second (got {})",
+            a.speed
+        ))
+        .into());
+    }
     if !(1..=50).contains(&a.fps) {
         return Err(BadInput(format!("--fps must be between 1 and 50 (got {})", a.fps)).into());
     }

@@ -111,22 +111,30 @@ fn csv_size(tr: &Trajectory) -> u64 {
 }
 
 fn warn_if_large(tr: &Trajectory, every: u64) {
+    if let Some(w) = large_csv_warning(tr, every, LARGE_CSV) {
+        eprintln!("{w}");
+    }
+}
+
+/// The warning for a `trajectory.csv` (`tr`, already kept one row in `every`) above `limit` bytes,
+/// with the `--record-every` that brings it to about 50 MB.
+fn large_csv_warning(tr: &Trajectory, every: u64, limit: u64) -> Option<String> {
     let size = csv_size(tr);
-    if size <= LARGE_CSV {
-        return;
+    if size <= limit {
+        return None;
     }
     // The smallest 1-2-5 step that brings it to about 50 MB.
     let need = size.div_ceil(50_000_000).saturating_mul(every.max(1));
     let step =
         (0..19).flat_map(|k| [1u64, 2, 5].map(|m| m * 10u64.pow(k))).find(|&n| n >= need).unwrap_or(need);
     let smaller = size as f64 * every.max(1) as f64 / step as f64;
-    eprintln!(
+    Some(format!(
         "warning: trajectory.csv will be about {} MB ({} rows of {} columns); --record-every {step} keeps one control sample in {step} (about {:.0} MB)",
         size / 1_000_000,
         tr.len(),
         tr.columns().len(),
         smaller / 1e6
-    );
+    ))
 }
 
 pub fn print_summary(dir: &Path, run: &Run) {
@@ -153,4 +161,40 @@ pub fn print_summary(dir: &Path, run: &Run) {
         None => println!("settled:      no (final position error {:.3} m)", s.final_position_error),
     }
     println!("results in:   {}", dir.display());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(rows: usize) -> Trajectory {
+        let mut t = Trajectory::new(vec!["t".into(), "x".into()]);
+        for i in 0..rows {
+            t.push(&[i as f64 * 1e-3, 0.123_456_789_012_345_67]);
+        }
+        t
+    }
+
+    #[test]
+    fn a_large_table_warns_with_a_record_every_that_helps() {
+        let t = table(1000);
+        let size = csv_size(&t);
+        let mut buf = Vec::new();
+        t.write_csv(&mut buf).unwrap();
+        assert!((size as f64 - buf.len() as f64).abs() < 0.05 * buf.len() as f64, "{size} vs {}", buf.len());
+        assert!(large_csv_warning(&t, 1, size).is_none());
+        // As if the limit were a thousandth of this table: about 50 MB per 1/1000 means a step of 1.
+        let w = large_csv_warning(&t, 1, size / 1000).unwrap();
+        assert!(w.contains("1000 rows of 2 columns") && w.contains("--record-every 1 "), "{w}");
+    }
+
+    #[test]
+    fn decimation_keeps_every_nth_row_and_the_last() {
+        let t = table(10);
+        assert!(decimated(&t, 1).is_none());
+        let d = decimated(&t, 4).unwrap();
+        let times: Vec<f64> = d.rows().map(|r| r[0]).collect();
+        assert_eq!(times, [0.0, 4e-3, 8e-3, 9e-3]);
+        assert_eq!(decimated(&t, u64::MAX).unwrap().len(), 2);
+    }
 }

@@ -2,8 +2,7 @@
 //! process writing its own directory, then `twip merge`. The merged runs.csv must be
 //! byte-identical to an unsharded sweep's.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 const VARY: [&str; 4] = ["--vary", "plant.body_mass=pct(30)", "--vary", "initial.theta=normal(0,0.02)"];

@@ -1,7 +1,6 @@
 //! The CLI harness: the built binary on every shipped scenario and on bad input.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn every_shipped_scenario_runs() {
@@ -14,7 +13,7 @@ fn every_shipped_scenario_runs() {
     assert!(scenarios.len() >= 4);
     for sc in scenarios {
         let dir = scratch("shipped");
-        // Plots are tested in tests/plots.rs; here every scenario runs without them (fast in debug).
+        // Plots are tested in the `plots` module; here every scenario runs without them (fast in debug).
         let o = twip(&dir, &["simulate", sc.to_str().unwrap(), "--out", "res", "--no-plots"]);
         assert!(o.status.success(), "{}: {}", sc.display(), stderr(&o));
         let csv = std::fs::read_to_string(dir.join("res/trajectory.csv")).unwrap();

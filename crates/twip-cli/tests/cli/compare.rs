@@ -1,7 +1,6 @@
 //! `twip compare` and `twip lqr` on the built binary.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 /// Every closed-loop kind (`twip compare --controllers all`).
 const ALL: [&str; 11] = [

@@ -2,8 +2,7 @@
 //! not blank, curves inside the axes, byte-identical across runs, and the report robust to
 //! whatever a directory holds.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 
 /// A short Fig. 4 run (2 s) into `dir/res`, with `extra` arguments.

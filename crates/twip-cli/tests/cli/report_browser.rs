@@ -2,11 +2,11 @@
 //! the page must show every image, log no console message, request nothing from the network and
 //! render to a non-blank screenshot.
 //!
-//! Without /usr/bin/chromium the test says it was skipped and passes, except under CI (the `CI`
-//! variable set), where Chromium is installed by `.ci/run` and its absence is a failure.
+//! Without /usr/bin/chromium the test says so on the real standard error (`SKIPPED ...`, shown in
+//! the normal `cargo test` output) and passes, except under CI (`CI=true`, as `.ci/run` runs),
+//! where Chromium is installed by `.ci/run` and its absence is a failure.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -19,11 +19,9 @@ fn chromium() -> Option<PathBuf> {
     if p.exists() {
         return Some(p);
     }
-    if std::env::var_os("CI").is_some() {
-        panic!("{CHROMIUM} is missing under CI: .ci/run should have installed the `chromium` package");
-    }
-    eprintln!(
-        "SKIPPED report_browser: {CHROMIUM} not found (install the Debian package `chromium`; under CI this fails)"
+    skip_or_fail(
+        "report_browser",
+        &format!("{CHROMIUM} not found (install the Debian package `chromium`; .ci/run does)"),
     );
     None
 }

@@ -1,8 +1,7 @@
 //! `twip sweep` draws histograms and a settling-time ECDF; `twip roa` draws an outcome map per
 //! controller; `--no-plots` skips them.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn sweep_and_roa_draw_their_figures() {

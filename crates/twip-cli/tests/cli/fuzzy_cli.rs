@@ -1,7 +1,6 @@
 //! `twip fuzzy eval` and `twip fuzzy surface`.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::io::Write;
 use std::process::{Command, Stdio};
 

@@ -1,5 +1,4 @@
 //! Helpers shared by the CLI tests: run the built `twip` binary in a scratch directory.
-#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -109,4 +108,19 @@ pub fn base64(bytes: &[u8]) -> String {
         out.push('=');
     }
     out
+}
+
+/// Whether this is a CI run: `CI` set to anything but empty, `0` or `false`.
+pub fn on_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !matches!(v.trim().to_ascii_lowercase().as_str(), "" | "0" | "false"))
+}
+
+/// A test that cannot run here (a tool is missing): fails on CI, where `.ci/run` installs the
+/// tool; elsewhere says `SKIPPED test: why` and returns, so the test passes. The line is written
+/// to the process's standard error itself: the test harness captures `println!`/`eprintln!` of a
+/// passing test, not a write to the stream, so the skip shows in the normal `cargo test` output.
+pub fn skip_or_fail(test: &str, why: &str) {
+    use std::io::Write;
+    assert!(!on_ci(), "{test}: {why}; CI is set, so a missing tool is a failure");
+    let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why} (under CI=true this fails)");
 }

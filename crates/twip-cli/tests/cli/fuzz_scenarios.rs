@@ -3,8 +3,7 @@
 //! run (exit 0, finite outputs) or an exit-2 error with a message and no output files: never a
 //! panic (exit 101), a hang, or a NaN in an output file.
 
-mod common;
-use common::*;
+use crate::common::*;
 use proptest::prelude::*;
 
 const KEYS: &[(&str, &str)] = &[

@@ -1,7 +1,6 @@
 //! `twip sweep` and `twip roa` from the command line: determinism, bad arguments, outputs.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn mc() -> String {
     root().join("scenarios/study-montecarlo-paper.toml").to_str().unwrap().to_string()
