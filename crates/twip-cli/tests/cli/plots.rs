@@ -167,7 +167,8 @@ fn fuzzy_surface_plot_png_and_svg() {
     assert!(ink(&rgb) > 0.4, "the heatmap should fill most of the figure");
     let o = twip(&dir, &["fuzzy", "surface", "--plot", "s.svg"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).starts_with("e_n,de_n,u_n"));
+    // With --plot and no --out only the figure is written (no table on the terminal).
+    assert_eq!(stdout(&o), "figure:       s.svg\n");
     check_svg(&dir.join("s.svg"), w, h);
     let svg = std::fs::read_to_string(dir.join("s.svg")).unwrap();
     assert!(svg.contains("Table 1 fuzzy control surface"));
