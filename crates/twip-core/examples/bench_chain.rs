@@ -20,9 +20,10 @@
 
 use std::hint::black_box;
 use std::time::Instant;
+use twip_core::arith::Arith;
 use twip_core::control::cascade::{AdaptiveRobustFuzzy, CascadeConfig};
 use twip_core::integrate::rk4_step;
-use twip_core::lanes::{Arith, F64x2, ModelX2};
+use twip_core::lanes::{F64x2, ModelX2};
 use twip_core::{Controller, Model, Params, Reference, State};
 
 /// Median of 9 timings of `f`, each divided by `per` [ns].
@@ -76,7 +77,7 @@ fn main() {
             c.reset();
             for k in 0..20_000u32 {
                 let t = f64::from(k) * dt;
-                let tau = c.control(t, dt, &s, &reference.at(t));
+                let tau = c.control(dt, &s, &reference.at(t));
                 s = rk4_step(&|_t: f64, x: &State<f64>| model.derivative(x, tau), t, black_box(&s), dt);
             }
             black_box(s);
@@ -88,7 +89,7 @@ fn main() {
             c.reset();
             for k in 0..20_000u32 {
                 let t = f64::from(k) * dt;
-                let tau = c.control(t, dt, &s, &reference.at(t));
+                let tau = c.control(dt, &s, &reference.at(t));
                 s.theta_dot = 0.999 * s.theta_dot + tau;
             }
             black_box(s);

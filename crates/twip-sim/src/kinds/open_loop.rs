@@ -1,12 +1,13 @@
 //! `"open_loop"`: no feedback, the torque is a function of time.
 
+use super::SimController;
 use super::common::key;
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
 use crate::signal::{TorqueSignal, parse_torque_csv};
 use serde::Deserialize;
 use std::path::PathBuf;
-use twip_core::{Controller, ParamError, Params, Setpoint, State};
+use twip_core::{ParamError, Params, Setpoint, State, Telemetry};
 
 const KEYS: [KeyDoc; 1] = [key(
     "torque",
@@ -122,14 +123,17 @@ impl Kind for OpenLoopSettings {
 }
 
 /// An open-loop "controller": reports `tau(t)` at each sample (the loop evaluates the signal at
-/// every integrator stage itself).
+/// every integrator stage itself). The one controller that reads the clock, so it is a
+/// [`SimController`] only.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OpenLoop {
     /// The torque signal.
     pub signal: TorqueSignal,
 }
 
-impl Controller<f64> for OpenLoop {
+impl Telemetry<f64> for OpenLoop {}
+
+impl SimController for OpenLoop {
     fn control(&mut self, t: f64, _dt: f64, _s: &State<f64>, _sp: &Setpoint<f64>) -> f64 {
         self.signal.at(t)
     }
