@@ -170,7 +170,7 @@ mod tests {
     fn table(rows: usize) -> Trajectory {
         let mut t = Trajectory::new(vec!["t".into(), "x".into()]);
         for i in 0..rows {
-            t.push(&[i as f64 * 1e-3, 0.123_456_789_012_345_67]);
+            t.push(&[i as f64, 0.123_456_789_012_345_67]);
         }
         t
     }
@@ -194,7 +194,7 @@ mod tests {
         assert!(decimated(&t, 1).is_none());
         let d = decimated(&t, 4).unwrap();
         let times: Vec<f64> = d.rows().map(|r| r[0]).collect();
-        assert_eq!(times, [0.0, 4e-3, 8e-3, 9e-3]);
+        assert_eq!(times, [0.0, 4.0, 8.0, 9.0]);
         assert_eq!(decimated(&t, u64::MAX).unwrap().len(), 2);
     }
 }
