@@ -170,6 +170,17 @@ fn alive(pid: u32) -> bool {
     !proc.is_dir() || proc.join(pid.to_string()).exists()
 }
 
+/// Whether the `scenario.toml` at `path` is a run's copy (it starts with the line twip writes).
+fn written_scenario(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0u8; 32];
+    let n = fs::File::open(path).and_then(|mut f| f.read(&mut head)).unwrap_or(0);
+    head[..n].starts_with(SCENARIO_COPY.as_bytes())
+}
+
+/// The first words of the `scenario.toml` twip writes into a run folder.
+pub const SCENARIO_COPY: &str = "# Scenario of this run";
+
 fn classify(path: &Path, name: &str) -> Entry {
     let is_dir = path.is_dir();
     for prefix in [STAGING, REPLACED] {
@@ -180,6 +191,12 @@ fn classify(path: &Path, name: &str) -> Entry {
                 (false, _) => Entry::Foreign,
             };
         }
+    }
+    if name == "scenario.toml" && !is_dir && !written_scenario(path) {
+        // Most likely the user's own scenario, which the run's copy would overwrite.
+        return Entry::Conflict(
+            "is a scenario twip did not write, where twip writes the run's copy of its scenario",
+        );
     }
     if own_file_name(name) {
         return if is_dir { Entry::Conflict("is a folder where twip writes a file") } else { Entry::Own };
@@ -443,6 +460,19 @@ mod tests {
         write_atomic(&out.path().join("runs.csv"), b"new").unwrap();
         out.commit().unwrap();
         assert_eq!(names(&root), ["notes.txt", "runs.csv"]);
+        fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
+    fn a_scenario_twip_did_not_write_is_never_replaced() {
+        let root = scratch("scenario");
+        fs::write(root.join("scenario.toml"), "[plant]\nbody_mass = 0.7\n").unwrap();
+        for force in [false, true] {
+            let e = OutDir::prepare(&root, force).unwrap_err().to_string();
+            assert!(e.contains("scenario.toml") && e.contains("did not write"), "{e}");
+        }
+        fs::write(root.join("scenario.toml"), format!("{SCENARIO_COPY}, from x.toml.\n")).unwrap();
+        OutDir::prepare(&root, false).unwrap();
         fs::remove_dir_all(&root).unwrap();
     }
 

@@ -41,7 +41,7 @@ pub fn meta(sc: &Scenario, run: &Run) -> Meta {
 /// Writes `dir/scenario.toml`: the scenario file as read, with the `--set` overrides as comments.
 pub fn write_scenario(dir: &Path, sc: &Scenario) -> Result<PathBuf> {
     let mut text = String::new();
-    text.push_str(&format!("# Scenario of this run, from {}.\n", sc.origin));
+    text.push_str(&format!("{}, from {}.\n", crate::output::SCENARIO_COPY, sc.origin));
     if !sc.overrides.is_empty() {
         text.push_str("# Applied on top with --set:\n");
         for o in &sc.overrides {
