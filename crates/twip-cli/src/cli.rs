@@ -116,6 +116,18 @@ pub struct ForceArgs {
     pub force: bool,
 }
 
+/// [`count`] as a `usize`.
+pub fn count_usize(s: &str) -> Result<usize, String> {
+    let n = count(s)?;
+    usize::try_from(n).map_err(|_| format!("`{s}` is too large (at most {})", usize::MAX))
+}
+
+/// [`count`] as a `u32`.
+pub fn count_u32(s: &str) -> Result<u32, String> {
+    let n = count(s)?;
+    u32::try_from(n).map_err(|_| format!("`{s}` is too large (at most {})", u32::MAX))
+}
+
 /// Parses a count: digits (`_` allowed between them) or an exact power-of-ten form such as
 /// `1e6` or `2.5e3`.
 pub fn count(s: &str) -> Result<u64, String> {
@@ -123,7 +135,7 @@ pub fn count(s: &str) -> Result<u64, String> {
     let bad = || format!("`{s}` is not a whole number (write it like 1000 or 1e3)");
     let too_large = || format!("`{s}` is too large (at most {})", u64::MAX);
     if t.starts_with('-') {
-        return Err(format!("`{s}` is negative; a count is 0 or more"));
+        return Err(format!("`{s}` is negative: give a whole number, 0 or more"));
     }
     let (mantissa, exp) = match t.split_once(['e', 'E']) {
         Some((m, e)) => (m, e.strip_prefix('+').unwrap_or(e).parse::<i64>().map_err(|_| bad())?),
@@ -169,7 +181,7 @@ pub struct SimulateArgs {
     pub no_plots: bool,
     /// Keep every N-th control sample in trajectory.csv (and the last one), for long runs whose
     /// full table would be large; the figures and summary.json still use every sample.
-    #[arg(long, value_name = "N", default_value = "1", value_parser = count)]
+    #[arg(long, value_name = "N", default_value = "1", value_parser = count, allow_negative_numbers = true)]
     pub record_every: u64,
     /// Output folder policy.
     #[command(flatten)]
@@ -237,7 +249,7 @@ pub struct FuzzyEvalArgs {
 #[derive(Debug, Args)]
 pub struct FuzzySurfaceArgs {
     /// Grid points per axis (2..=2001).
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = 41, value_parser = count_usize, allow_negative_numbers = true)]
     pub grid: usize,
     /// Output CSV file; `-` is standard output, the default without --plot (with --plot and no
     /// --out, only the figure is written).
@@ -264,7 +276,7 @@ pub struct AnimateArgs {
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Frames per second (1..=50); runs longer than 600 frames are sampled more coarsely.
-    #[arg(long, default_value_t = 25)]
+    #[arg(long, default_value_t = 25, value_parser = count_u32, allow_negative_numbers = true)]
     pub fps: u32,
     /// Wheel radius r in metres (default: from DIR/scenario.toml, else 0.03).
     #[arg(long, allow_negative_numbers = true)]
@@ -288,4 +300,41 @@ pub struct ReportArgs {
 /// Parses the process arguments (exits with code 2 and a usage message on bad flags).
 pub fn parse() -> Cli {
     Cli::parse()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::count;
+
+    #[test]
+    fn counts_are_whole_numbers_written_plainly_or_as_powers_of_ten() {
+        for (text, n) in [
+            ("0", 0),
+            ("1000", 1000),
+            ("1_000_000", 1_000_000),
+            ("1e5", 100_000),
+            ("2.5e3", 2500),
+            ("2.50e1", 25),
+            ("1E3", 1000),
+            ("1e+2", 100),
+            ("0e99", 0),
+            ("18446744073709551615", u64::MAX),
+        ] {
+            assert_eq!(count(text), Ok(n), "{text}");
+        }
+        for (text, word) in [
+            ("-1", "negative"),
+            ("1.5", "not a whole number"),
+            ("1e-3", "not a whole number"),
+            ("", "not a whole number"),
+            ("abc", "not a whole number"),
+            ("0x10", "not a whole number"),
+            ("18446744073709551616", "too large"),
+            ("1e20", "too large"),
+            ("1e999999999999", "too large"),
+        ] {
+            let e = count(text).unwrap_err();
+            assert!(e.contains(word), "{text}: {e}");
+        }
+    }
 }

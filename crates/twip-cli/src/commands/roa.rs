@@ -54,7 +54,7 @@ pub struct RoaArgs {
     #[arg(long, value_name = "SECONDS", default_value_t = 1.0, allow_negative_numbers = true)]
     pub hold: f64,
     /// Worker threads (0: one per core).
-    #[arg(long, value_name = "T", default_value_t = 0)]
+    #[arg(long, value_name = "T", default_value_t = 0, value_parser = crate::cli::count_usize, allow_negative_numbers = true)]
     pub threads: usize,
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR")]

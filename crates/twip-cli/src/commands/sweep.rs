@@ -54,10 +54,10 @@ pub struct SweepArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
     /// Number of runs in the whole sweep (all shards together), 1 to 10^7 (`1e5` may be written).
-    #[arg(long, value_name = "N", value_parser = crate::cli::count)]
+    #[arg(long, value_name = "N", value_parser = crate::cli::count, allow_negative_numbers = true)]
     pub runs: u64,
     /// Seed of the draws.
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(long, value_name = "S", default_value_t = 0, value_parser = crate::cli::count, allow_negative_numbers = true)]
     pub seed: u64,
     /// A key to vary and its distribution, e.g. `plant.body_mass=pct(30)`; repeatable.
     #[arg(long, value_name = "KEY=DIST")]
@@ -66,7 +66,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub scenario_args: ScenarioArgs,
     /// Worker threads (0: one per core; at most 1024).
-    #[arg(long, value_name = "T", default_value_t = 0)]
+    #[arg(long, value_name = "T", default_value_t = 0, value_parser = crate::cli::count_usize, allow_negative_numbers = true)]
     pub threads: usize,
     /// Run only shard k of n (k 0-based, 0 <= k < n).
     #[arg(long, value_name = "k/n", default_value = "0/1", allow_hyphen_values = true)]
