@@ -164,6 +164,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         shard,
     };
     let sweep = Sweep::new(spec).map_err(bad)?;
+    super::print_notes(&sweep.notes());
     let out = OutDir::prepare(&a.out, a.force.force)?;
     let range = sweep.range();
     let pb = progress_bar(range.end - range.start, "runs");

@@ -79,6 +79,8 @@ pub struct KindCx<'a, 'c> {
     pub actuation: Actuation,
     /// The controller's sample period \[s\] (for discrete designs).
     pub control_period: f64,
+    /// The simulated robot (`[plant]`, validated): what the belief defaults to.
+    pub plant: Params<f64>,
 }
 
 impl KindCx<'_, '_> {
@@ -104,12 +106,18 @@ impl KindCx<'_, '_> {
         self.ctx.nonnegative(key, v, default)
     }
 
-    /// `[controller.nominal]`: the controller's belief of the plant.
+    /// `[controller.nominal]`: the controller's belief of the plant (values not given come from
+    /// `[plant]`, or from the paper's robot with `from = "paper"`).
     pub fn nominal(
         &self,
         spec: Option<&crate::scenario::spec::ParamsSpec>,
     ) -> Result<Params<f64>, ScenarioError> {
-        common::nominal(self.ctx, spec)
+        common::nominal(self, spec)
+    }
+
+    /// Records a note about a valid but questionable setting (`Scenario::notes`).
+    pub fn note(&self, message: impl Into<String>) {
+        self.ctx.note(message);
     }
 }
 
@@ -138,6 +146,16 @@ impl KindEntry {
     /// Every documented key of the kind.
     pub fn keys(&self) -> impl Iterator<Item = &'static KeyDoc> {
         self.key_groups.iter().flat_map(|g| g.iter())
+    }
+
+    /// `true` when `key` (below `controller.`: `kp`, `fuzzy.e_scale`, `adapt`, `nominal.body_mass`)
+    /// is one of the kind's documented keys or a table of them.
+    #[must_use]
+    pub fn accepts(&self, key: &str) -> bool {
+        self.keys().any(|k| match k.key.strip_suffix('*') {
+            Some(prefix) => key.starts_with(prefix) || prefix.strip_suffix('.') == Some(key),
+            None => k.key == key || k.key.starts_with(&format!("{key}.")),
+        })
     }
 }
 
@@ -237,15 +255,15 @@ macro_rules! kinds {
             Custom(custom::CustomSettings),
         }
 
-        /// Any controller twip can simulate, built from a [`ControllerConfig`].
+        /// Any built-in controller, built from a [`ControllerConfig`] (static dispatch: the
+        /// loop is generic over it; custom kinds run as [`Built::Custom`] beside it, so that
+        /// their trait object costs the built-in ones nothing).
         #[derive(Debug)]
         pub enum AnyController {
             $(
                 #[doc = concat!("Built from [`", stringify!($settings), "`].")]
                 $variant(<$settings as Kind>::Controller),
             )*
-            /// A kind from outside the built-in set.
-            Custom(Box<dyn custom::DynController>),
         }
 
         impl ControllerConfig {
@@ -259,10 +277,10 @@ macro_rules! kinds {
             }
 
             /// Builds a fresh controller (configurations were validated at load time).
-            pub fn build(&self) -> Result<AnyController, ParamError> {
+            pub fn build(&self) -> Result<Built, ParamError> {
                 Ok(match self {
-                    $(Self::$variant(s) => AnyController::$variant(s.build()?),)*
-                    Self::Custom(c) => AnyController::Custom(c.build()?),
+                    $(Self::$variant(s) => Built::Builtin(AnyController::$variant(s.build()?)),)*
+                    Self::Custom(c) => Built::Custom(c.build()?),
                 })
             }
 
@@ -302,7 +320,6 @@ macro_rules! kinds {
             ($self_:ident, $c:ident => $e:expr) => {
                 match $self_ {
                     $(AnyController::$variant($c) => $e,)*
-                    AnyController::Custom($c) => $e,
                 }
             };
         }
@@ -319,6 +336,18 @@ kinds! {
     PdFuzzy(PdFuzzySettings),
     FeedbackLinearization(FeedbackLinearizationSettings),
     TakagiSugeno(TakagiSugenoSettings),
+}
+
+/// A freshly built controller.
+// Built once per run and unwrapped at once; boxing the large variant would put the hot
+// controller behind a pointer for the whole run.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug)]
+pub enum Built {
+    /// A built-in kind (static dispatch).
+    Builtin(AnyController),
+    /// A kind from outside the built-in set (a trait object).
+    Custom(Box<dyn custom::DynController>),
 }
 
 impl ControllerConfig {
@@ -365,6 +394,7 @@ pub(crate) fn validate(
     mut table: toml::Table,
     actuation: Actuation,
     control_period: f64,
+    plant: Params<f64>,
 ) -> Result<ControllerConfig, ScenarioError> {
     let names = registry.names();
     let kind = match table.remove("kind") {
@@ -391,7 +421,7 @@ pub(crate) fn validate(
             ),
         ));
     }
-    let cx = KindCx { ctx, kind: entry.name, actuation, control_period };
+    let cx = KindCx { ctx, kind: entry.name, actuation, control_period, plant };
     (entry.validate)(&cx, table)
 }
 

@@ -17,6 +17,7 @@ pub(crate) mod validate;
 
 pub use edit::Edit;
 pub use error::ScenarioError;
+pub use for_kind::override_applies;
 
 use crate::kinds::{ControllerConfig, Registry};
 use crate::plant::{Actuation, Plant};
@@ -76,6 +77,9 @@ pub struct Scenario {
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
     /// `i` to stream `i`, so results do not depend on threads or sharding). 0 for a single run.
     pub noise_stream: u64,
+    /// What validation had to say about settings that are valid but questionable (e.g. the
+    /// paper's constants on a robot that is not the paper's): the CLI prints them as `note:`.
+    pub notes: Vec<String>,
     /// What [`Scenario::edited`] starts from.
     source: Source,
 }
@@ -139,6 +143,26 @@ impl Scenario {
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
         let edits = overrides::edits_of(origin, overrides)?;
+        // `--set controller.kind=K` to another kind runs K with its defaults and the file's
+        // belief (the file's keys are for its own kind), as a comparison would.
+        let new_kind =
+            edits.iter().rev().find(|e| e.key() == "controller.kind").and_then(|e| e.value.as_str());
+        if let Some(kind) = new_kind {
+            let table: toml::Table =
+                toml::from_str(text).map_err(|e| overrides::toml_error(origin, text, &e))?;
+            let own = table.get("controller").and_then(|c| c.get("kind")).and_then(toml::Value::as_str);
+            if own.unwrap_or(crate::kinds::DEFAULT_CONTROLLER) != kind && registry.entry(kind).is_some() {
+                let (_, rewritten) = Self::table_for_kind(table, origin, kind)?;
+                let (doc, spec) = overrides::parse_with_edits(&rewritten, origin, &edits)?;
+                let source = Source {
+                    doc: Arc::new(doc),
+                    edits,
+                    dir: dir.map(PathBuf::from),
+                    registry: registry.clone(),
+                };
+                return Self::validated(&rewritten, origin, spec, source);
+            }
+        }
         let (doc, spec) = overrides::parse_with_edits(text, origin, &edits)?;
         let source =
             Source { doc: Arc::new(doc), edits, dir: dir.map(PathBuf::from), registry: registry.clone() };
@@ -159,6 +183,7 @@ impl Scenario {
             overrides: &overrides,
             dir: source.dir.clone(),
             registry: &source.registry,
+            notes: Default::default(),
         };
         validate::validate(&ctx, spec, source.clone())
     }
