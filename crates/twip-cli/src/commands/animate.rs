@@ -95,8 +95,15 @@ pub fn run(a: AnimateArgs) -> Result<()> {
         }
     };
     let mut anim = Animation::new(t, x, theta);
-    anim.x_ref = table.column("x_ref");
-    anim.target = summary.as_ref().and_then(|s| s.get("target")).and_then(serde_json::Value::as_f64);
+    // An open-loop run follows no reference and has no target.
+    let closed = summary
+        .as_ref()
+        .and_then(|s| s.get("controller"))
+        .and_then(serde_json::Value::as_str)
+        .is_none_or(super::outcome::closes_loop);
+    anim.x_ref = table.column("x_ref").filter(|_| closed);
+    anim.target =
+        summary.as_ref().and_then(|s| s.get("target")).and_then(serde_json::Value::as_f64).filter(|_| closed);
     anim.title = summary
         .as_ref()
         .and_then(|s| s.get("name"))

@@ -245,11 +245,26 @@ pub fn run(a: CompareArgs) -> Result<()> {
     Ok(())
 }
 
-/// `comparison.png/.svg`: every run in the response layout, in rank order.
+/// `comparison.png/.svg`: every run in the response layout, in rank order (each kind in its own
+/// fixed style; runs that fell are cut to the axes of the others).
 fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usize]) -> Result<()> {
-    let series: Vec<(&str, &twip_sim::trajectory::Trajectory)> = order
+    let labels: Vec<String> = order
         .iter()
-        .filter_map(|&i| Some((scenarios.get(i)?.controller.kind(), runs.get(i)?.trajectory.as_ref()?)))
+        .enumerate()
+        .map(|(rank, &i)| format!("{}. {}", rank + 1, scenarios.get(i).map_or("", |s| s.controller.kind())))
+        .collect();
+    let series: Vec<plot::OverlayRun<'_>> = order
+        .iter()
+        .zip(&labels)
+        .filter_map(|(&i, label)| {
+            let (kind, run) = (scenarios.get(i)?.controller.kind(), runs.get(i)?);
+            Some(plot::OverlayRun {
+                label,
+                kind,
+                trajectory: run.trajectory.as_ref()?,
+                fell_at: run.summary.fall_time,
+            })
+        })
         .collect();
     let (Some(first), Some(run)) = (order.first().and_then(|&i| scenarios.get(i)), runs.first()) else {
         return Ok(());
@@ -263,7 +278,8 @@ fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usiz
     if !fell.is_empty() {
         subtitle.push_str(&format!(" · fell: {}", fell.join(", ")));
     }
-    let meta = Meta { title: first.name.clone(), subtitle, target: Some(run.summary.target) };
+    let meta =
+        Meta { title: first.name.clone(), subtitle, target: Some(run.summary.target), ..Meta::default() };
     plot::overlay(&series, &meta)?.save_pair(dir, "comparison").context("the comparison figure")?;
     Ok(())
 }

@@ -28,14 +28,22 @@ pub fn subtitle(sc: &Scenario) -> String {
     parts.join(" · ")
 }
 
-/// The figures' metadata for a run.
+/// The figures' metadata for a run (an open-loop run has no position target to draw).
 #[must_use]
 pub fn meta(sc: &Scenario, run: &Run) -> Meta {
     let mut subtitle = subtitle(sc);
     if let Some(t) = run.summary.fall_time {
         subtitle.push_str(&format!(" · FELL at t = {t:.3} s"));
     }
-    Meta { title: sc.name.clone(), subtitle, target: Some(run.summary.target) }
+    let kind = sc.controller.kind();
+    let open_loop = !super::outcome::closes_loop(kind);
+    Meta {
+        title: sc.name.clone(),
+        subtitle,
+        target: (!open_loop).then_some(run.summary.target),
+        kind: Some(kind.to_string()),
+        open_loop,
+    }
 }
 
 /// Writes `dir/scenario.toml`: the scenario file as read, with the `--set` overrides as comments.
@@ -75,8 +83,10 @@ pub fn write_figures(dir: &Path, sc: &Scenario, run: &Run) -> Result<Vec<PathBuf
 pub fn animation(sc: &Scenario, run: &Run) -> Option<robot::Animation> {
     let tr = run.trajectory.as_ref()?;
     let mut a = robot::Animation::new(tr.column("t")?, tr.column("x")?, tr.column("theta")?);
-    a.x_ref = tr.column("x_ref");
-    a.target = Some(run.summary.target);
+    // An open-loop run follows no reference and has no target.
+    let closed = super::outcome::closes_loop(sc.controller.kind());
+    a.x_ref = tr.column("x_ref").filter(|_| closed);
+    a.target = closed.then_some(run.summary.target);
     a.wheel_radius = sc.params.wheel_radius;
     a.com_distance = sc.params.com_distance;
     a.title = sc.name.clone();

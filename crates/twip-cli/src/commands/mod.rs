@@ -9,6 +9,7 @@ mod fuzzy;
 mod linearize;
 pub mod lqr;
 pub mod merge;
+mod outcome;
 mod report;
 pub mod roa;
 mod simulate;
@@ -78,10 +79,7 @@ pub fn print_summary(dir: &Path, run: &Run) {
     let s = &run.summary;
     println!("scenario:     {}", s.name);
     println!("controller:   {}", s.controller);
-    match s.fall_time {
-        Some(t) => println!("outcome:      FELL at t = {t:.3} s"),
-        None => println!("outcome:      balanced for {:.3} s", s.duration),
-    }
+    println!("{}", outcome::outcome_line(s));
     let f = &s.final_state;
     println!(
         "final state:  x = {:.4} m, theta = {:.4} rad, x_dot = {:.4} m/s, theta_dot = {:.4} rad/s",
@@ -91,11 +89,6 @@ pub fn print_summary(dir: &Path, run: &Run) {
         "max |theta|:  {:.4} rad   peak |tau|: {:.4} N·m   rms tau: {:.4} N·m",
         s.max_abs_theta, s.peak_abs_tau, s.rms_tau
     );
-    match s.settling_time {
-        Some(t) => {
-            println!("settled:      {t:.3} s (|x - {}| < 1 cm), overshoot {:.3} m", s.target, s.overshoot)
-        }
-        None => println!("settled:      no (final position error {:.3} m)", s.final_position_error),
-    }
+    println!("{}", outcome::position_line(s));
     println!("results in:   {}", dir.display());
 }

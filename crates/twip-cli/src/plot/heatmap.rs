@@ -342,6 +342,6 @@ impl Heatmap {
                 }
             }
         }
-        Ok(vec![area])
+        Ok(Areas::plots(vec![area]))
     }
 }

@@ -8,8 +8,10 @@
 //! series to what a pixel column can show, histogram bins and contour lines.
 //!
 //! - [`response`]: the paper's figure layout (θ, θ − θ_ref, x with target and x_ref, ẋ, τ);
-//! - [`internals`]: the controller signals beyond the fixed columns, one panel per group;
-//! - [`overlay`]: several runs in the response layout, with a legend;
+//! - [`internals`]: the controller signals beyond the fixed columns, one panel per group of one
+//!   unit (`signals.rs` says what each signal is);
+//! - [`overlay`]: several runs in the response layout, one fixed style per controller kind, the
+//!   axes set by the runs that did not fall;
 //! - [`heatmap()`]: a continuous or categorical grid over two axes, with contour and guide lines;
 //! - [`histogram`] and [`ecdf`]: distributions of a sample (Monte Carlo sweeps).
 
@@ -18,6 +20,7 @@ mod font;
 mod gif;
 mod heatmap;
 pub mod robot;
+mod signals;
 mod stack;
 mod stats;
 #[cfg(test)]
@@ -30,7 +33,7 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
 pub use heatmap::{Heatmap, Scale, heatmap};
-pub use stack::{internals, overlay, response};
+pub use stack::{OverlayRun, internals, overlay, response};
 pub use stats::{Distribution, ecdf, histogram};
 
 /// What a time-series figure says about its run.
@@ -42,6 +45,10 @@ pub struct Meta {
     pub subtitle: String,
     /// The position target \[m\], drawn as a horizontal line in the x panel.
     pub target: Option<f64>,
+    /// The controller kind (its internal signals' units depend on it; `None`: unknown).
+    pub kind: Option<String>,
+    /// The run is open loop: it follows no reference, so neither `x_ref` nor the target is drawn.
+    pub open_loop: bool,
 }
 
 /// An output file format.
@@ -94,6 +101,15 @@ impl Figure {
     #[must_use]
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)
+    }
+
+    /// A stacked figure's panels: axis range and key, top to bottom (empty for other figures).
+    #[cfg(test)]
+    pub(crate) fn panels(&self) -> Vec<((f64, f64), draw::Key)> {
+        match &self.kind {
+            Kind::Stack(s) => s.panels(),
+            _ => Vec::new(),
+        }
     }
 
     /// The figure as the bytes of a PNG or SVG file.

@@ -233,7 +233,7 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
                     ))
                     .map_err(err)?;
                     root.draw(&Text::new(
-                        format!("target {tg} m"),
+                        format!("target {} m", twip_sim::kinds::display_number(tg)),
                         (qx + 30, top + 2),
                         font(15).color(&TARGET),
                     ))

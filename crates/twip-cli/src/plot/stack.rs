@@ -1,10 +1,11 @@
 //! Stacked time-series panels on a shared time axis: the response, internals and overlay figures.
 
-use super::draw::{self, Areas, DResult, GRID, GUIDE, PALETTE, font, line};
-use super::{Figure, Kind, Meta};
+use super::draw::{self, Areas, DResult, Dash, GRID, GUIDE, PALETTE, font, line};
+use super::{Figure, Kind, Meta, signals};
 use anyhow::{Result, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use twip_sim::kinds::display_number;
 use twip_sim::trajectory::Trajectory;
 
 /// Figure width \[px\].
@@ -31,7 +32,13 @@ pub(super) struct Series {
     segments: Vec<Vec<(f64, f64)>>,
     color: RGBColor,
     width: u32,
-    dashed: bool,
+    dash: Dash,
+    /// `false`: the axis range ignores it, and it is cut to the range with its exits marked.
+    fits: bool,
+    /// Where it leaves the axes (for series that do not fit).
+    exits: Vec<draw::Exit>,
+    /// Mark the end of the series with a cross (a run that fell ends there).
+    end_mark: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -39,8 +46,8 @@ pub(super) struct Panel {
     ylabel: String,
     series: Vec<Series>,
     range: (f64, f64),
-    /// The legend and where it goes (off the curves).
-    legend: Option<(draw::Corner, Vec<draw::Entry>)>,
+    /// The legend and the notes, drawn above the plotting area (off the data).
+    key: draw::Key,
 }
 
 #[derive(Clone, Debug)]
@@ -57,71 +64,89 @@ fn plot_width() -> usize {
     (WIDTH - LEFT - Y_AREA - RIGHT) as usize
 }
 
+impl Panel {
+    /// The height of the panel's band of the figure \[px\] (the last panel's tick labels aside).
+    fn height(&self) -> u32 {
+        PANEL_H + 14 + X_AREA + self.key_height()
+    }
+
+    /// The height of the key band above the plotting area (0 without a key).
+    fn key_height(&self) -> u32 {
+        let h = self.key.height(plot_width() as u32);
+        if h == 0 { 0 } else { h + 4 }
+    }
+}
+
 struct PanelBuilder {
     ylabel: String,
+    caption: Option<String>,
     series: Vec<Series>,
-    values: Vec<f64>,
     t: (f64, f64),
+    notes: Vec<String>,
 }
 
 impl PanelBuilder {
     fn new(ylabel: impl Into<String>, t: (f64, f64)) -> Self {
-        Self { ylabel: ylabel.into(), series: Vec::new(), values: Vec::new(), t }
+        Self { ylabel: ylabel.into(), caption: None, series: Vec::new(), t, notes: Vec::new() }
     }
 
-    fn add(&mut self, label: Option<&str>, t: &[f64], y: &[f64], color: RGBColor, width: u32, dashed: bool) {
-        self.values.extend(y.iter().copied().filter(|v| v.is_finite()));
+    fn add(&mut self, label: Option<&str>, t: &[f64], y: &[f64], color: RGBColor, width: u32, dash: Dash) {
         self.series.push(Series {
             label: label.map(str::to_string),
             segments: draw::decimate(t, y, self.t.0, self.t.1, plot_width()),
             color,
             width,
-            dashed,
+            dash,
+            fits: true,
+            exits: Vec::new(),
+            end_mark: false,
         });
     }
 
-    fn hline(&mut self, label: &str, y: f64, color: RGBColor) {
+    fn hline(&mut self, label: &str, y: f64, color: RGBColor, dash: Dash) {
         if y.is_finite() {
-            self.add(Some(label), &[self.t.0, self.t.1], &[y, y], color, 1, true);
+            self.add(Some(label), &[self.t.0, self.t.1], &[y, y], color, 1, dash);
         }
     }
 
+    /// The finite values of the series that set the range (of all when none does).
+    fn values(&self, only_fitting: bool) -> Vec<f64> {
+        let any_fits = self.series.iter().any(|s| s.fits);
+        self.series
+            .iter()
+            .filter(|s| !only_fitting || s.fits || !any_fits)
+            .flat_map(|s| s.segments.iter().flatten().map(|p| p.1))
+            .collect()
+    }
+
     fn build(mut self) -> Panel {
-        let mut range = draw::padded_range(&self.values);
+        let range = draw::padded_range(&self.values(true));
         let sx = plot_width() as f64 / (self.t.1 - self.t.0).max(1e-300);
         let sy = PANEL_H as f64 / (range.1 - range.0).max(1e-300);
-        let mut occupied = Vec::new();
         for s in &mut self.series {
-            for seg in &s.segments {
-                occupied.extend(seg.iter().step_by(3).copied());
+            if !s.fits {
+                let mut parts = Vec::new();
+                for seg in &s.segments {
+                    let (p, e) = draw::clip_y(seg, range.0, range.1);
+                    parts.extend(p);
+                    s.exits.extend(e);
+                }
+                s.segments = parts;
             }
-        }
-        for s in &mut self.series {
             for seg in &mut s.segments {
                 *seg = draw::simplify(seg, sx, sy, 0.25);
             }
         }
-        let entries: Vec<draw::Entry> = self
+        let entries = self
             .series
             .iter()
             .filter_map(|s| {
-                let swatch = if s.dashed { draw::Swatch::Dashed } else { draw::Swatch::Line };
-                s.label.as_ref().map(|l| draw::Entry { label: l.clone(), color: s.color, swatch })
+                let label = s.label.clone()?;
+                Some(draw::Entry { label, color: s.color, swatch: s.dash.swatch(), width: s.width })
             })
             .collect();
-        let legend = (!entries.is_empty()).then(|| {
-            let (lw, lh) = draw::legend_size(&entries);
-            let fw = f64::from(lw + 14) / plot_width() as f64;
-            let fh = (f64::from(lh + 14) / f64::from(PANEL_H)).min(0.6);
-            let (corner, covered) = draw::legend_corner(&occupied, self.t, range, fw, fh);
-            if covered == 0 {
-                return (corner, entries);
-            }
-            // Every corner would hide data: make room above the curves, as printed figures do.
-            range.1 += (range.1 - range.0) * fh / (1.0 - fh);
-            (draw::Corner::UpperRight, entries)
-        });
-        Panel { range, ylabel: self.ylabel, series: self.series, legend }
+        let key = draw::Key { caption: self.caption, entries, notes: self.notes };
+        Panel { range, ylabel: self.ylabel, series: self.series, key }
     }
 }
 
@@ -147,9 +172,8 @@ fn difference(a: &[f64], b: &[f64]) -> Vec<f64> {
 }
 
 fn figure(meta: &Meta, t: (f64, f64), panels: Vec<Panel>) -> Figure {
-    let n = panels.len() as u32;
     let header = draw::header_height(WIDTH, &meta.title, &meta.subtitle);
-    let height = header + n * (PANEL_H + 14 + X_AREA) + (X_AREA_LAST - X_AREA) + 12;
+    let height = header + panels.iter().map(Panel::height).sum::<u32>() + (X_AREA_LAST - X_AREA) + 12;
     Figure {
         width: WIDTH,
         height,
@@ -164,19 +188,21 @@ fn figure(meta: &Meta, t: (f64, f64), panels: Vec<Panel>) -> Figure {
 }
 
 /// The paper's figure layout for one run: θ (with θ_ref), θ − θ_ref, x (with x_ref and the
-/// target), ẋ and τ over time.
+/// target), ẋ and τ over time. An open-loop run ([`Meta::open_loop`]) follows no reference: its x
+/// panel has neither x_ref nor a target.
 pub fn response(tr: &Trajectory, meta: &Meta) -> Result<Figure> {
     let t = col(tr, "t")?;
     let tr_ = time_range(&t)?;
     let (x, theta, x_dot, tau) = (col(tr, "x")?, col(tr, "theta")?, col(tr, "x_dot")?, col(tr, "tau")?);
     let theta_ref = tr.column("theta_ref");
-    let x_ref = tr.column("x_ref");
+    let x_ref = tr.column("x_ref").filter(|_| !meta.open_loop);
     let [c0, c1, ..] = PALETTE;
 
     let mut p = PanelBuilder::new("θ [rad]", tr_);
-    p.add(Some("θ"), &t, &theta, c0, 2, false);
-    if nonzero(&theta_ref) {
-        p.add(Some("θ_ref"), &t, theta_ref.as_deref().unwrap_or_default(), c1, 2, true);
+    let several = nonzero(&theta_ref);
+    p.add(several.then_some("θ"), &t, &theta, c0, 2, Dash::Solid);
+    if several {
+        p.add(Some("θ_ref"), &t, theta_ref.as_deref().unwrap_or_default(), c1, 2, Dash::Dashed);
     }
     let mut panels = vec![p.build()];
 
@@ -185,39 +211,63 @@ pub fn response(tr: &Trajectory, meta: &Meta) -> Result<Figure> {
         Some(r) => difference(&theta, r),
         None => theta.clone(),
     };
-    p.add(None, &t, &err, c0, 2, false);
+    p.add(None, &t, &err, c0, 2, Dash::Solid);
     panels.push(p.build());
 
     let mut p = PanelBuilder::new("x [m]", tr_);
-    p.add(Some("x"), &t, &x, c0, 2, false);
+    let guides = x_ref.is_some() || (meta.target.is_some() && !meta.open_loop);
+    p.add(guides.then_some("x"), &t, &x, c0, 2, Dash::Solid);
     if let Some(r) = &x_ref {
-        p.add(Some("x_ref"), &t, r, c1, 2, true);
+        p.add(Some("x_ref"), &t, r, c1, 2, Dash::Dashed);
     }
-    if let Some(target) = meta.target {
-        p.hline(&format!("target {}", short(target)), target, GUIDE);
+    if let Some(target) = meta.target.filter(|_| !meta.open_loop) {
+        p.hline(&format!("target {}", short(target)), target, GUIDE, Dash::Dashed);
     }
     panels.push(p.build());
 
     let mut p = PanelBuilder::new("dx/dt [m/s]", tr_);
-    p.add(None, &t, &x_dot, c0, 2, false);
+    p.add(None, &t, &x_dot, c0, 2, Dash::Solid);
     panels.push(p.build());
 
     let mut p = PanelBuilder::new("τ [N·m]", tr_);
-    p.add(None, &t, &tau, c0, 2, false);
+    p.add(None, &t, &tau, c0, 2, Dash::Solid);
     panels.push(p.build());
 
     Ok(figure(meta, tr_, panels))
 }
 
-/// Several runs in the response layout, one colour per run, with a legend; the reference and the
-/// target are those of the first run.
-pub fn overlay(runs: &[(&str, &Trajectory)], meta: &Meta) -> Result<Figure> {
+/// One run of an [`overlay`].
+#[derive(Clone, Copy, Debug)]
+pub struct OverlayRun<'a> {
+    /// The legend label.
+    pub label: &'a str,
+    /// The controller kind: chooses the line's colour and dash ([`draw::kind_style`]), the same
+    /// in every comparison whatever the order of the runs.
+    pub kind: &'a str,
+    /// The run.
+    pub trajectory: &'a Trajectory,
+    /// When it fell \[s\], if it did: it is then cut to the axes the other runs set, its exits
+    /// marked with triangles and its end with a cross, and its legend entry says so.
+    pub fell_at: Option<f64>,
+}
+
+/// A panel's extent counts a non-fallen run as a runaway when leaving that run out shrinks the
+/// span by more than this factor: it is then cut to the others' axes too, and a note says how far
+/// it went.
+const RUNAWAY: f64 = 3.0;
+
+/// Several runs in the response layout, with a legend above the data; the reference and the
+/// target are those of the first run. The axes are set by the runs that did not fall (and did not
+/// run away, [`RUNAWAY`]): the others are cut to them, with their exits marked, so one controller
+/// that fell cannot squeeze the rest into a corner.
+pub fn overlay(runs: &[OverlayRun<'_>], meta: &Meta) -> Result<Figure> {
     if runs.is_empty() {
         bail!("no runs to overlay");
     }
     let mut t_all = (f64::INFINITY, f64::NEG_INFINITY);
     let mut cols = Vec::new();
-    for (label, tr) in runs {
+    for r in runs {
+        let tr = r.trajectory;
         let t = col(tr, "t")?;
         let (a, b) = time_range(&t)?;
         t_all = (t_all.0.min(a), t_all.1.max(b));
@@ -226,52 +276,88 @@ pub fn overlay(runs: &[(&str, &Trajectory)], meta: &Meta) -> Result<Figure> {
             Some(r) => difference(&theta, &r),
             None => theta.clone(),
         };
-        cols.push((*label, t, theta, err, col(tr, "x")?, col(tr, "x_dot")?, col(tr, "tau")?));
+        cols.push((t, [theta, err, col(tr, "x")?, col(tr, "x_dot")?, col(tr, "tau")?]));
     }
-    let color = |i: usize| PALETTE[i % PALETTE.len()];
-    let names = ["θ [rad]", "θ − θ_ref [rad]", "x [m]", "dx/dt [m/s]", "τ [N·m]"];
-    let mut builders: Vec<PanelBuilder> = names.iter().map(|n| PanelBuilder::new(*n, t_all)).collect();
-    for (i, (label, t, theta, err, x, x_dot, tau)) in cols.iter().enumerate() {
-        let c = color(i);
-        builders[0].add(Some(label), t, theta, c, 2, false);
-        builders[1].add(None, t, err, c, 2, false);
-        builders[2].add(None, t, x, c, 2, false);
-        builders[3].add(None, t, x_dot, c, 2, false);
-        builders[4].add(None, t, tau, c, 2, false);
+    let names = [
+        ("θ [rad]", "rad"),
+        ("θ − θ_ref [rad]", "rad"),
+        ("x [m]", "m"),
+        ("dx/dt [m/s]", "m/s"),
+        ("τ [N·m]", "N·m"),
+    ];
+    let mut builders: Vec<PanelBuilder> = names.iter().map(|(n, _)| PanelBuilder::new(*n, t_all)).collect();
+    // Legend entries (first panel) in the order given; lines drawn in reverse, so the first run
+    // (the best ranked, in a comparison) is on top.
+    let mut first = Vec::new();
+    for (r, (t, ys)) in runs.iter().zip(&cols).rev() {
+        let (c, dash) = draw::kind_style(r.kind);
+        for (b, y) in builders.iter_mut().zip(ys) {
+            b.add(None, t, y, c, 2, dash);
+            let s = b.series.last_mut().expect("just added");
+            s.fits = r.fell_at.is_none();
+            s.end_mark = r.fell_at.is_some();
+        }
+        let label = match r.fell_at {
+            Some(tf) => format!("{}: fell at {} s", r.label, display_number(tf)),
+            None => r.label.to_string(),
+        };
+        first.push(draw::Entry { label, color: c, swatch: dash.swatch(), width: 2 });
     }
-    if let Some(r) = runs[0].1.column("x_ref") {
-        let t = col(runs[0].1, "t")?;
-        builders[2].add(Some("x_ref"), &t, &r, GUIDE, 1, true);
+    first.reverse();
+    // Runaways: runs that did not fall but would stretch a panel's axis by more than RUNAWAY.
+    for (b, (_, unit)) in builders.iter_mut().zip(names) {
+        let n = b.series.len();
+        let mut runaway = Vec::new();
+        for i in 0..n {
+            if !b.series[i].fits || b.series.iter().filter(|s| s.fits).count() < 2 {
+                continue;
+            }
+            let span = |skip: Option<usize>| {
+                let (lo, hi) = b
+                    .series
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, s)| s.fits && Some(*k) != skip)
+                    .flat_map(|(_, s)| s.segments.iter().flatten().map(|p| p.1))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, c), y| (a.min(y), c.max(y)));
+                (hi - lo, lo, hi)
+            };
+            let (all, _, _) = span(None);
+            let (rest, lo, hi) = span(Some(i));
+            if rest > 0.0 && all > RUNAWAY * rest {
+                let ys = b.series[i].segments.iter().flatten().map(|p| p.1);
+                let (mn, mx) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, c), y| (a.min(y), c.max(y)));
+                let far = if mx - hi >= lo - mn { mx } else { mn };
+                runaway.push((n - 1 - i, far));
+            }
+        }
+        runaway.sort_by_key(|(k, _)| *k);
+        for (k, far) in runaway {
+            b.series[n - 1 - k].fits = false;
+            b.notes.push(format!(
+                "off the axis (cut, ▲▼ where it leaves): {} reaches {} {unit}",
+                runs[k].label,
+                display_number(far)
+            ));
+        }
     }
-    if let Some(target) = meta.target {
-        builders[2].hline(&format!("target {}", short(target)), target, RGBColor(0, 0, 0));
+    if let Some(r) = runs[0].trajectory.column("x_ref").filter(|_| !meta.open_loop) {
+        let t = col(runs[0].trajectory, "t")?;
+        builders[2].add(Some("x_ref"), &t, &r, GUIDE, 1, Dash::Dashed);
     }
-    Ok(figure(meta, t_all, builders.into_iter().map(PanelBuilder::build).collect()))
+    if let Some(target) = meta.target.filter(|_| !meta.open_loop) {
+        builders[2].hline(&format!("target {}", short(target)), target, GUIDE, Dash::Dotted);
+    }
+    let mut panels: Vec<Panel> = builders.into_iter().map(PanelBuilder::build).collect();
+    panels[0].key.entries.splice(0..0, first);
+    Ok(figure(meta, t_all, panels))
 }
 
-/// The groups of internal signals drawn in one panel each, with their axis labels.
-const GROUPS: &[(&[&str], &str)] = &[
-    (&["theta_ref"], "θ_ref [rad]"),
-    (&["y_tilde"], "ỹ = x + h0 θ − x_ref [m]"),
-    (&["sigma"], "σ [m/s]"),
-    (&["sigma_x", "sigma_theta"], "σ [m/s, rad/s]"),
-    (&["w"], "w [m²/s³]"),
-    (&["w_norm"], "‖w‖"),
-    (&["rho_hat", "u"], "ρ_hat, u [kg]"),
-    (&["force"], "F [N]"),
-    (&["f_x", "f_theta"], "generalized force [N, N·m]"),
-    (&["pi1_hat"], "π1_hat [kg]"),
-    (&["pi4_hat"], "π4_hat"),
-    (&["e_n", "de_n", "u_n"], "normalized fuzzy I/O"),
-    (&["w1", "w2", "w3", "w4"], "firing strengths"),
-    (&["V"], "V [J]"),
-    (&["V_dot", "V_dot_bound"], "dV/dt [W]"),
-    (&["x_norm"], "‖x‖ of the error state"),
-];
-
 /// The controller's internal signals: every column beyond the fixed ones (and θ_ref), grouped
-/// (`w1..w4` together, `e_n, de_n, u_n` together, `V_dot` with its bound, ...), one panel per
-/// group in the order the columns appear. `None` when there is nothing beyond the fixed columns.
+/// by [`signals::GROUPS`] into panels of one unit each (`w1..w4` together, `e_n, de_n, u_n`
+/// together, `V_dot` with its bound, ...), in the order the columns appear. The title is the
+/// run's; "controller internals" leads the subtitle. `None` when there is nothing beyond the
+/// fixed columns.
 pub fn internals(tr: &Trajectory, meta: &Meta) -> Result<Option<Figure>> {
     let t = col(tr, "t")?;
     let tr_ = time_range(&t)?;
@@ -286,6 +372,7 @@ pub fn internals(tr: &Trajectory, meta: &Meta) -> Result<Option<Figure>> {
         wanted.push("theta_ref");
     }
     wanted.extend(extra);
+    let kind = meta.kind.as_deref();
     let mut done = vec![false; wanted.len()];
     let mut panels = Vec::new();
     for i in 0..wanted.len() {
@@ -293,71 +380,71 @@ pub fn internals(tr: &Trajectory, meta: &Meta) -> Result<Option<Figure>> {
             continue;
         }
         let name = wanted[i];
-        let (members, ylabel): (Vec<&str>, String) = match GROUPS.iter().find(|(m, _)| m.contains(&name)) {
-            Some((m, label)) => {
-                (m.iter().copied().filter(|c| wanted.contains(c)).collect(), (*label).to_string())
+        let group = signals::group_of(kind, name);
+        let (members, ylabel): (Vec<&str>, String) = match group {
+            Some(g) => {
+                let m = g.members.iter().map(|(c, _)| *c).filter(|c| wanted.contains(c)).collect();
+                (m, g.axis_label())
             }
             None => (vec![name], name.to_string()),
         };
         let mut p = PanelBuilder::new(ylabel, tr_);
+        p.caption = group.map(|g| g.what.to_string());
         let with_theta = name == "theta_ref";
         if with_theta {
-            p.add(Some("θ"), &t, &col(tr, "theta")?, RGBColor(160, 160, 160), 1, false);
+            p.add(Some("θ"), &t, &col(tr, "theta")?, RGBColor(160, 160, 160), 1, Dash::Solid);
         }
         let several = members.len() > 1 || with_theta;
         for (k, m) in members.iter().enumerate() {
             let j = wanted.iter().position(|c| c == m).unwrap_or(i);
             done[j] = true;
             let y = col(tr, m)?;
-            let dashed = *m == "V_dot_bound";
-            p.add(several.then_some(display_name(m)), &t, &y, PALETTE[k % PALETTE.len()], 2, dashed);
+            let dash = if *m == "V_dot_bound" { Dash::Dashed } else { Dash::Solid };
+            let label = group.map_or(*m, |g| g.legend(m));
+            p.add(several.then_some(label), &t, &y, PALETTE[k % PALETTE.len()], 2, dash);
         }
         panels.push(p.build());
     }
-    let meta = Meta { title: format!("{}: controller internals", meta.title), ..meta.clone() };
+    let subtitle = if meta.subtitle.is_empty() {
+        "controller internals".to_string()
+    } else {
+        format!("controller internals · {}", meta.subtitle)
+    };
+    let meta = Meta { subtitle, ..meta.clone() };
     Ok(Some(figure(&meta, tr_, panels)))
 }
 
-/// The legend name of a column.
-fn display_name(c: &str) -> &str {
-    match c {
-        "theta_ref" => "θ_ref",
-        "rho_hat" => "ρ_hat",
-        "sigma_x" => "σ_x",
-        "sigma_theta" => "σ_θ",
-        "f_x" => "F_x",
-        "f_theta" => "F_θ",
-        "V_dot" => "dV/dt",
-        "V_dot_bound" => "bound (eq 2.15)",
-        other => other,
-    }
-}
-
-/// A number as short as it can be written (`10`, `0.5`, `1.25`).
+/// A length for a label, rounded for display (`10 m`, `0.5 m`, `1.571 m`).
 fn short(v: f64) -> String {
-    let s = format!("{v}");
-    if s.len() > 8 { format!("{v:.4}") } else { s }.trim_end_matches('.').to_string() + " m"
+    format!("{} m", display_number(v))
 }
 
 impl Stack {
+    /// Each panel's axis range and key (for tests).
+    #[cfg(test)]
+    pub(super) fn panels(&self) -> Vec<((f64, f64), draw::Key)> {
+        self.panels.iter().map(|p| (p.range, p.key.clone())).collect()
+    }
+
     pub(super) fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB, Areas> {
         let head = draw::header(root, &self.title, &self.subtitle)?;
         let (_, body) = root.split_vertically(head);
-        let (_, h) = body.dim_in_pixel();
-        let n = self.panels.len() as u32;
-        let extra = X_AREA_LAST - X_AREA;
-        let each = (h.saturating_sub(extra + 12)) / n.max(1);
-        let breaks: Vec<u32> = (1..n).map(|i| i * each).collect();
+        let mut breaks = Vec::new();
+        let mut y = 0;
+        for p in &self.panels[..self.panels.len().saturating_sub(1)] {
+            y += p.height();
+            breaks.push(y);
+        }
         let areas = body.split_by_breakpoints::<u32, u32, _, _>([], breaks);
         let (t0, t1) = self.t;
         let x_fmt = draw::tick_formatter(t0, t1, 11);
         let blank = |_: &f64| String::new();
-        let mut drawn_areas = Areas::new();
+        let mut drawn = Areas::default();
         for (i, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
             let last = i + 1 == self.panels.len();
             let (y0, y1) = panel.range;
             let mut chart = ChartBuilder::on(area)
-                .margin_top(14)
+                .margin_top(14 + panel.key_height())
                 .margin_bottom(if last { 12 } else { 0 })
                 .margin_left(LEFT)
                 .margin_right(RIGHT)
@@ -385,20 +472,43 @@ impl Stack {
             for s in &panel.series {
                 let style = line(s.color, s.width);
                 for seg in &s.segments {
-                    if s.dashed {
-                        chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 10, 6, style))?;
-                    } else {
-                        chart.draw_series(LineSeries::new(seg.iter().copied(), style))?;
-                    }
+                    let pts = seg.iter().copied();
+                    match s.dash {
+                        Dash::Solid => chart.draw_series(LineSeries::new(pts, style))?,
+                        Dash::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style))?,
+                        Dash::Dotted => chart.draw_series(DashedLineSeries::new(pts, 2, 5, style))?,
+                    };
+                }
+                let fill = s.color.filled();
+                // Half a triangle's width in time units: its base stays inside the frame.
+                let half = 6.0 * (t1 - t0) / f64::from(chart.plotting_area().dim_in_pixel().0.max(1));
+                for e in &s.exits {
+                    // A triangle pointing off the axes, its tip on the frame.
+                    let (at, tri) = match *e {
+                        draw::Exit::Above(p) => (p, vec![(0, 0), (-5, 9), (5, 9)]),
+                        draw::Exit::Below(p) => (p, vec![(0, 0), (-5, -9), (5, -9)]),
+                    };
+                    let at = (at.0.clamp(t0 + half, (t1 - half).max(t0 + half)), at.1);
+                    chart.draw_series(std::iter::once(EmptyElement::at(at) + Polygon::new(tri, fill)))?;
+                }
+                let end = s.segments.last().and_then(|g| g.last()).filter(|_| s.end_mark);
+                if let Some(&(t, y)) = end.filter(|p| p.1 > y0 && p.1 < y1) {
+                    let half_y = 6.0 * (y1 - y0) / f64::from(chart.plotting_area().dim_in_pixel().1.max(1));
+                    let at =
+                        (t.clamp(t0 + half, (t1 - half).max(t0 + half)), y.max(y0 + half_y).min(y1 - half_y));
+                    chart.draw_series(std::iter::once(
+                        EmptyElement::at(at) + Cross::new((0, 0), 5, line(s.color, 2)),
+                    ))?;
                 }
             }
             // The frame: a full box, as in print.
             let r = draw::frame(root, &chart)?;
-            drawn_areas.push(r);
-            if let Some((corner, entries)) = &panel.legend {
-                draw::legend(root, r, *corner, entries)?;
+            drawn.plots.push(r);
+            if !panel.key.is_empty() {
+                let top = r[1] - panel.key_height() as i32 - 6;
+                drawn.keys.push(panel.key.draw(root, (r[0], r[2]), top)?);
             }
         }
-        Ok(drawn_areas)
+        Ok(drawn)
     }
 }

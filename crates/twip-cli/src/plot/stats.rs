@@ -198,6 +198,7 @@ impl Plot {
                             label: self.labels[s].clone(),
                             color,
                             swatch: draw::Swatch::Box,
+                            width: 1,
                         });
                     }
                 }
@@ -218,6 +219,7 @@ impl Plot {
                             label: self.labels[s].clone(),
                             color,
                             swatch: draw::Swatch::Line,
+                            width: 2,
                         });
                     }
                 }
@@ -227,7 +229,12 @@ impl Plot {
             if m.is_finite() {
                 let color = [BLACK, RGBColor(120, 120, 120)][k % 2];
                 chart.draw_series(DashedLineSeries::new([(*m, y0), (*m, y1)], 10, 6, line(color, 2)))?;
-                entries.push(draw::Entry { label: label.clone(), color, swatch: draw::Swatch::Dashed });
+                entries.push(draw::Entry {
+                    label: label.clone(),
+                    color,
+                    swatch: draw::Swatch::Dashed,
+                    width: 2,
+                });
             }
         }
         let area = draw::frame(root, &chart)?;
@@ -236,6 +243,6 @@ impl Plot {
             Body::Histogram { .. } => draw::Corner::UpperRight,
         };
         draw::legend(root, area, corner, &entries)?;
-        Ok(vec![area])
+        Ok(Areas::plots(vec![area]))
     }
 }

@@ -35,6 +35,8 @@ fn meta() -> Meta {
         title: "Synthetic: a decaying oscillation".into(),
         subtitle: "controller: test, Λ11 = 20, K11 = 20, Mp = 0.6 kg, l = 0.15 m, r = 0.03 m".into(),
         target: Some(10.0),
+        kind: Some("adaptive_robust_fuzzy".into()),
+        open_loop: false,
     }
 }
 
@@ -47,9 +49,17 @@ fn saturated(p: &[u8]) -> bool {
 /// Checks size, coverage and that every coloured pixel is inside a plotting area.
 fn check(fig: &Figure, min_share: f64) {
     let (w, h) = fig.size();
-    let (rgb, areas) = fig.render_rgb().unwrap();
+    let (rgb, drawn) = fig.render_rgb().unwrap();
     assert_eq!(rgb.len(), (w * h * 3) as usize);
-    assert!(!areas.is_empty());
+    assert!(!drawn.plots.is_empty());
+    // Keys (legends, notes) are drawn off the data: no key overlaps a plotting area.
+    for k in &drawn.keys {
+        for a in &drawn.plots {
+            let apart = k[2] < a[0] || k[0] > a[2] || k[3] < a[1] || k[1] > a[3];
+            assert!(apart, "key {k:?} overlaps the plotting area {a:?}");
+        }
+    }
+    let areas: Vec<[i32; 4]> = drawn.plots.iter().chain(&drawn.keys).copied().collect();
     let mut drawn = 0usize;
     for y in 0..h as i32 {
         for x in 0..w as i32 {
@@ -62,7 +72,10 @@ fn check(fig: &Figure, min_share: f64) {
                 // One pixel of tolerance: half the width of a 2-pixel line drawn along the frame.
                 let inside =
                     areas.iter().any(|a| x >= a[0] - 1 && x <= a[2] + 1 && y >= a[1] - 1 && y <= a[3] + 1);
-                assert!(inside, "coloured pixel {p:?} at ({x}, {y}) outside every plotting area {areas:?}");
+                assert!(
+                    inside,
+                    "coloured pixel {p:?} at ({x}, {y}) outside every plotting area and key {areas:?}"
+                );
             }
             // The outer 6-pixel frame of the figure stays white.
             if x < 6 || y < 6 || x >= w as i32 - 6 || y >= h as i32 - 6 {
@@ -80,7 +93,8 @@ fn response_has_five_panels_inside_the_figure() {
     let (w, h) = fig.size();
     assert_eq!(w, 1200);
     assert!((1300..1700).contains(&h), "height {h}");
-    let (_, areas) = fig.render_rgb().unwrap();
+    let (_, drawn) = fig.render_rgb().unwrap();
+    let areas = drawn.plots;
     assert_eq!(areas.len(), 5);
     // Shared time axis: every panel spans the same pixel columns.
     assert!(areas.iter().all(|a| a[0] == areas[0][0] && a[2] == areas[0][2]));
@@ -91,9 +105,9 @@ fn response_has_five_panels_inside_the_figure() {
 fn internals_groups_signals() {
     let tr = synthetic(801, &["sigma", "rho_hat", "u", "e_n", "de_n", "u_n", "w1", "w2", "w3", "mystery"]);
     let fig = internals(&tr, &meta()).unwrap().unwrap();
-    let (_, areas) = fig.render_rgb().unwrap();
-    // theta_ref, sigma, (rho_hat, u), (e_n, de_n, u_n), (w1, w2, w3), mystery.
-    assert_eq!(areas.len(), 6);
+    let areas = fig.render_rgb().unwrap().1.plots;
+    // theta_ref, sigma, rho_hat, u (one unit each, both kg), (e_n, de_n, u_n), (w1, w2, w3), mystery.
+    assert_eq!(areas.len(), 7);
     check(&fig, 0.02);
     assert!(internals(&synthetic(10, &[]), &meta()).unwrap().is_none());
 }
@@ -102,14 +116,15 @@ fn internals_groups_signals() {
 fn lyapunov_columns_get_panels() {
     let tr = synthetic(300, &["V", "V_dot", "V_dot_bound", "x_norm"]);
     let fig = internals(&tr, &meta()).unwrap().unwrap();
-    let (_, areas) = fig.render_rgb().unwrap();
+    let areas = fig.render_rgb().unwrap().1.plots;
     assert_eq!(areas.len(), 4); // theta_ref, V, (V_dot, bound), x_norm
 }
 
 #[test]
 fn overlay_of_three_runs() {
     let (a, b, c) = (synthetic(500, &[]), synthetic(400, &[]), synthetic(300, &[]));
-    let fig = overlay(&[("first", &a), ("second", &b), ("third", &c)], &meta()).unwrap();
+    let run = |label, trajectory| OverlayRun { label, kind: label, trajectory, fell_at: None };
+    let fig = overlay(&[run("first", &a), run("second", &b), run("third", &c)], &meta()).unwrap();
     check(&fig, 0.02);
     assert!(overlay(&[], &meta()).is_err());
 }
@@ -224,7 +239,8 @@ fn heatmap_continuous_and_categorical() {
     let h = surface_like(41);
     assert!(h.contours.len() >= 5);
     let fig = heatmap(h.clone()).unwrap();
-    let (rgb, areas) = fig.render_rgb().unwrap();
+    let (rgb, drawn) = fig.render_rgb().unwrap();
+    let areas = drawn.plots;
     assert_eq!(areas.len(), 1);
     // Most of the plotting area is coloured cells.
     let a = areas[0];
@@ -343,4 +359,153 @@ fn long_runs_are_sampled_to_at_most_600_frames_in_real_time() {
     let (times, delays) = robot::schedule(0.0, 10.0, 2.0, 30, 600);
     assert_eq!(times.len(), 151);
     assert_eq!(delays.iter().sum::<u32>(), 500);
+}
+
+/// A run that leaves the axes: θ to 6 rad and x to 60 m, ending at `t_end`.
+fn fallen(n: usize, t_end: f64) -> Trajectory {
+    let mut tr = Trajectory::new(stack::BASE_COLUMNS.iter().map(|s| s.to_string()).collect());
+    for k in 0..n {
+        let s = k as f64 / (n - 1) as f64;
+        let t = s * t_end;
+        tr.push(&[t, 60.0 * s * s, 6.0 * s * s, 120.0 * s, 12.0 * s, 5.0 * s, 0.0, 0.0]);
+    }
+    tr
+}
+
+#[test]
+fn every_shipped_controller_has_its_own_colour_and_dash() {
+    use twip_sim::kinds::Registry;
+    let kinds = Registry::builtin().closed_loop_kinds();
+    assert!(kinds.len() >= 11, "{kinds:?}");
+    let styles: Vec<_> = kinds.iter().map(|k| draw::kind_style(k)).collect();
+    for (i, a) in styles.iter().enumerate() {
+        // Keyed on the name (the table), not on a position in some list of runs.
+        assert!(
+            draw::KIND_STYLES.iter().any(|(k, ..)| *k == kinds[i]),
+            "{} has no style of its own",
+            kinds[i]
+        );
+        for (j, b) in styles.iter().enumerate().skip(i + 1) {
+            assert_ne!(a, b, "{} and {} look the same", kinds[i], kinds[j]);
+        }
+    }
+    // A kind from outside gets a style no shipped kind has, the same every time.
+    let custom = draw::kind_style("my_experiment");
+    assert!(!styles.contains(&custom));
+    assert_eq!(custom, draw::kind_style("my_experiment"));
+
+    // The legend of a comparison gives each kind its style whatever the order of the runs.
+    let trs: Vec<Trajectory> = kinds.iter().enumerate().map(|(i, _)| synthetic(200 + 10 * i, &[])).collect();
+    let runs: Vec<OverlayRun<'_>> = kinds
+        .iter()
+        .zip(&trs)
+        .map(|(k, tr)| OverlayRun { label: k, kind: k, trajectory: tr, fell_at: None })
+        .collect();
+    let legend = |runs: &[OverlayRun<'_>]| {
+        let mut e: Vec<(String, plotters::style::RGBColor, draw::Swatch)> =
+            overlay(runs, &meta()).unwrap().panels()[0]
+                .1
+                .entries
+                .iter()
+                .map(|e| (e.label.clone(), e.color, e.swatch))
+                .collect();
+        e.sort_by(|a, b| a.0.cmp(&b.0));
+        e
+    };
+    let forward = legend(&runs);
+    let reversed: Vec<OverlayRun<'_>> = runs.iter().rev().copied().collect();
+    assert_eq!(forward, legend(&reversed));
+    assert_eq!(
+        legend(&runs[..3]),
+        forward.iter().filter(|e| kinds[..3].contains(&e.0.as_str())).cloned().collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn a_run_that_fell_is_cut_to_the_others_axes_and_marked() {
+    let (a, b) = (synthetic(2001, &[]), synthetic(1500, &[]));
+    let f = fallen(300, 0.6);
+    let runs = [
+        OverlayRun { label: "lqr", kind: "lqr", trajectory: &a, fell_at: None },
+        OverlayRun { label: "pid", kind: "pid", trajectory: &b, fell_at: None },
+        OverlayRun { label: "robust", kind: "robust", trajectory: &f, fell_at: Some(0.6) },
+    ];
+    let fig = overlay(&runs, &meta()).unwrap();
+    let panels = fig.panels();
+    // θ of the others stays within ±0.11 rad, x within 0..10 m: the fallen run's 6 rad and 60 m
+    // do not stretch the axes.
+    let (th, x) = (panels[0].0, panels[2].0);
+    assert!(th.0 > -0.2 && th.1 < 0.2, "θ axis {th:?}");
+    assert!(x.0 > -1.0 && x.1 < 11.0, "x axis {x:?}");
+    // Its legend entry says that it fell, and every pixel stays inside a plotting area or a key.
+    let labels: Vec<&str> = panels[0].1.entries.iter().map(|e| e.label.as_str()).collect();
+    assert_eq!(labels, ["lqr", "pid", "robust: fell at 0.6 s"]);
+    check(&fig, 0.02);
+    // Marked where it leaves the axes: the filled triangles are in the SVG as polygons.
+    let svg = String::from_utf8(fig.render(Format::Svg).unwrap()).unwrap();
+    assert!(svg.matches("<polygon").count() >= 3, "no exit marks");
+
+    // A run that did not fall but runs away (x to 60 m) is cut too, with a note how far it went.
+    let runs = [runs[0], runs[1], OverlayRun { fell_at: None, ..runs[2] }];
+    let panels = overlay(&runs, &meta()).unwrap().panels();
+    assert!(panels[2].0.1 < 11.0, "x axis {:?}", panels[2].0);
+    assert!(panels[2].1.notes.iter().any(|n| n.contains("robust reaches 60 m")), "{:?}", panels[2].1.notes);
+}
+
+#[test]
+fn internals_say_what_each_signal_is_with_one_unit_per_panel() {
+    use twip_sim::kinds::Registry;
+    for kind in Registry::builtin().closed_loop_kinds() {
+        let text = format!("[simulation]\nduration = 0.01\n[controller]\nkind = \"{kind}\"\n");
+        let sc = twip_sim::Scenario::from_toml_str(&text, "test", &[]).unwrap();
+        let tr = twip_sim::run_scenario(&sc, true).unwrap().trajectory.unwrap();
+        for c in tr.columns().iter().filter(|c| !stack::BASE_COLUMNS.contains(&c.as_str())) {
+            let g = signals::group_of(Some(kind), c);
+            let g = g.unwrap_or_else(|| panic!("{kind}: signal `{c}` is not described in plot/signals.rs"));
+            assert!(!g.unit.is_empty() && !g.what.is_empty(), "{kind}: {c}");
+        }
+    }
+    // One name, two meanings: ρ̂ bounds a mass in the cascade, the whole parameter error in
+    // Spong's law.
+    assert_eq!(signals::group_of(Some("adaptive_robust_fuzzy"), "rho_hat").unwrap().unit, "kg");
+    assert_eq!(signals::group_of(Some("robust"), "rho_hat").unwrap().unit, "mixed SI");
+    assert!(signals::group_of(None, "rho_hat").is_none());
+    // Every group's members share its one unit: ρ̂ and u are in panels of their own.
+    let g = signals::group_of(Some("slotine_li"), "u").unwrap();
+    assert_eq!(g.members.len(), 1);
+    assert_eq!(g.axis_label(), "u [kg]");
+    // The firing strengths are explained, strongest first.
+    let w = signals::group_of(Some("fuzzy"), "w1").unwrap();
+    assert!(w.what.contains("firing strengths") && w.legend("w1").contains("strongest"));
+
+    // The run's title stands alone (one line, as in response.png); "controller internals" leads
+    // the subtitle.
+    let m = Meta {
+        title: "Fig. 4: adaptive-robust + fuzzy, Lambda = K = diag(20, 20), from rest".into(),
+        ..meta()
+    };
+    assert_eq!(draw::wrap(&m.title, draw::TITLE_SIZE, 1200 - 80).len(), 1);
+    let tr = synthetic(300, &["rho_hat", "u", "w1", "w2", "w3"]);
+    let fig = internals(&tr, &m).unwrap().unwrap();
+    let svg = String::from_utf8(fig.render(Format::Svg).unwrap()).unwrap();
+    assert!(
+        svg.contains(&m.title.replace('&', "&amp;"))
+            && svg.contains("controller internals · controller: test")
+    );
+    assert!(svg.contains("ρ̂ [kg]") && svg.contains("u [kg]") && svg.contains("w1 strongest"));
+}
+
+#[test]
+fn an_open_loop_response_draws_no_reference_and_no_target() {
+    let tr = synthetic(300, &[]);
+    let closed = response(&tr, &meta()).unwrap().panels();
+    let labels: Vec<&str> = closed[2].1.entries.iter().map(|e| e.label.as_str()).collect();
+    assert_eq!(labels, ["x", "x_ref", "target 10 m"]);
+    let open = response(&tr, &Meta { open_loop: true, ..meta() }).unwrap().panels();
+    assert!(open[2].1.is_empty(), "{:?}", open[2].1);
+    // Labels round for display: no 16-digit floats.
+    let m = Meta { target: Some(10.000000000000002), ..meta() };
+    let labels: Vec<String> =
+        response(&tr, &m).unwrap().panels()[2].1.entries.iter().map(|e| e.label.clone()).collect();
+    assert_eq!(labels[2], "target 10 m");
 }
