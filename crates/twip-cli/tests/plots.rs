@@ -316,7 +316,7 @@ fn report_of_comparison_sweep_and_odd_directories() {
     assert!(html.contains("<h2>Comparison</h2>") && html.contains("<th>controller</th>"));
     assert!(html.contains("<h3>fuzzy</h3>") && html.contains("<h3>robust</h3>"));
     assert_eq!(html.matches("<img ").count(), 2);
-    assert!(html.contains("rms_tau [N·m]") && html.contains(">1.5<"));
+    assert!(html.contains("RMS τ [N·m]") && html.contains(">1.5<"));
 
     // A sweep: its summary and the runs table.
     let sweep = dir.join("sweep");

@@ -98,8 +98,14 @@ fn cell(v: &Value) -> String {
     }
 }
 
-/// Units of the known summary keys.
+/// Units of the known summary keys (a sweep's `metrics.<metric>.<statistic>` has its metric's).
 fn unit(key: &str) -> &'static str {
+    if let Some(rest) = key.strip_prefix("metrics.") {
+        return match rest.rsplit_once('.') {
+            Some((_, "n")) | None => "",
+            Some((metric, _)) => unit(metric),
+        };
+    }
     match key {
         "fall_time" | "duration" | "settling_time" | "time_to_upright" => "s",
         "target" | "overshoot" | "final_position_error" | "final_state.x" => "m",
@@ -111,6 +117,101 @@ fn unit(key: &str) -> &'static str {
         _ => "",
     }
 }
+
+/// The words for one part of a JSON key (`None`: not a name twip writes).
+fn word(part: &str) -> Option<&'static str> {
+    Some(match part {
+        "rank" => "rank",
+        "controller" => "controller",
+        "fell" => "fell",
+        "fall_time" => "fall time",
+        "duration" => "simulated time",
+        "target" => "position target",
+        "settling_time" => "settling time (1 cm band)",
+        "overshoot" => "overshoot",
+        "final_position_error" => "final position error",
+        "max_abs_theta" => "max |θ|",
+        "peak_abs_tau" => "peak |τ|",
+        "rms_tau" => "RMS τ",
+        "control_energy" => "control energy ∫τ² dt",
+        "time_to_upright" => "time to upright (|θ| < 0.05 rad)",
+        "steps" => "integrator steps",
+        "final_state" => "final",
+        "x" => "x",
+        "theta" => "θ",
+        "x_dot" => "dx/dt",
+        "theta_dot" => "dθ/dt",
+        "run" => "run",
+        "seed" => "seed",
+        "success" => "success",
+        "error" => "error",
+        "runs" => "runs",
+        "vary" => "varied",
+        "shard" => "shard",
+        "index" => "index",
+        "count" => "count",
+        "run_range" => "run range",
+        "rows" => "rows",
+        "successes" => "successes",
+        "not_settled" => "not settled",
+        "errors" => "errors",
+        "success_definition" => "success means",
+        "success_rate" => "success rate",
+        "success_interval_95" => "success rate, 95 % interval",
+        "interval_method" => "interval method",
+        "scenario_hash" => "scenario hash",
+        "theta0" => "initial tilts θ0",
+        "theta_dot0" => "initial tilt rates dθ/dt(0)",
+        "hold" => "held upright for",
+        "upright_angle" => "upright angle",
+        "recovered_definition" => "recovered means",
+        "controllers" => "per controller",
+        "cells" => "cells",
+        "recovered" => "recovered",
+        "fraction_recovered" => "fraction recovered",
+        "not_upright" => "not upright",
+        _ => return None,
+    })
+}
+
+/// A statistic of a sweep's metric, in words.
+fn statistic(part: &str) -> Option<&'static str> {
+    Some(match part {
+        "n" => "runs with a value",
+        "min" => "min",
+        "p5" => "5th percentile",
+        "p25" => "25th percentile",
+        "p50" => "median",
+        "p75" => "75th percentile",
+        "p95" => "95th percentile",
+        "max" => "max",
+        "mean" => "mean",
+        _ => return None,
+    })
+}
+
+/// A (flattened) JSON key or CSV column in words, as HTML: `settling_time` is "settling time (1 cm
+/// band)", `final_state.theta` "final θ", `metrics.rms_tau.p95` "RMS τ, 95th percentile". A key
+/// twip does not name (a varied scenario key such as `plant.body_mass`) stays as written, in code.
+#[must_use]
+pub fn label(key: &str) -> String {
+    let parts: Vec<&str> = key.split('.').collect();
+    let words = match parts.as_slice() {
+        ["metrics", m, st] => word(m).zip(statistic(st)).map(|(m, st)| format!("{m}, {st}")),
+        ["final_state", c] => word(c).map(|c| format!("final {c}")),
+        _ => parts.iter().map(|p| word(p)).collect::<Option<Vec<_>>>().map(|w| w.join(" ")),
+    };
+    words.map_or_else(|| format!("<code>{}</code>", escape(key)), |w| escape(&w))
+}
+
+/// ` title="key"` (the JSON key or CSV column, shown on hover) when the words differ from it.
+fn key_title(key: &str) -> String {
+    if label(key) == escape(key) { String::new() } else { format!(" title=\"{}\"", escape(key)) }
+}
+
+/// The keys of a run's summary that measure the approach to the position target: not shown for
+/// an open-loop run, which has none.
+const TARGET_METRICS: [&str; 4] = ["target", "settling_time", "overshoot", "final_position_error"];
 
 /// Flattens nested objects into `a.b` keys (sorted, as serde_json keeps them).
 fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
@@ -237,23 +338,34 @@ fn metrics_table(html: &mut String, summary: &Value) {
     rows.retain(|(k, _)| !PROVENANCE.contains(&k.as_str()));
     let rank = |k: &str| METRIC_ORDER.iter().position(|m| *m == k).unwrap_or(METRIC_ORDER.len());
     rows.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)).then_with(|| a.0.cmp(&b.0)));
+    // An open-loop run has no position target: no settling, overshoot or position error.
+    let kind = summary.get("controller").and_then(Value::as_str);
+    let open_loop = kind.is_some_and(|k| !super::outcome::closes_loop(k));
+    if open_loop {
+        rows.retain(|(k, _)| !TARGET_METRICS.contains(&k.as_str()));
+    }
     if rows.is_empty() {
         return;
     }
-    html.push_str("<table class=\"metrics\"><thead><tr><th>metric</th><th>value</th><th>unit</th></tr></thead><tbody>\n");
+    if open_loop {
+        html.push_str("<p class=\"meta\">Open loop: the torque is fixed in advance, so there is no position target to settle at, overshoot or miss.</p>\n");
+    }
+    html.push_str("<div class=\"hscroll\"><table class=\"metrics\"><thead><tr><th>metric</th><th>value</th><th>unit</th></tr></thead><tbody>\n");
     for (k, v) in rows {
         let _ = writeln!(
             html,
-            "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td></tr>",
-            escape(&k),
+            "<tr><td{}>{}</td><td class=\"num\">{}</td><td>{}</td></tr>",
+            key_title(&k),
+            label(&k),
             cell(&v),
             unit(&k)
         );
     }
-    html.push_str("</tbody></table>\n");
+    html.push_str("</tbody></table></div>\n");
 }
 
-/// A table of JSON objects: columns in order of first appearance (`controller` first).
+/// A table of JSON objects: `rank`, `controller`, the known metrics in [`METRIC_ORDER`], then the
+/// other columns in order of first appearance.
 fn object_table(html: &mut String, rows: &[Value]) {
     let mut cols: Vec<String> = Vec::new();
     let mut flat_rows = Vec::new();
@@ -267,17 +379,21 @@ fn object_table(html: &mut String, rows: &[Value]) {
         }
         flat_rows.push(f);
     }
-    if let Some(i) = cols.iter().position(|c| c == "controller") {
-        let c = cols.remove(i);
-        cols.insert(0, c);
-    }
-    html.push_str("<table class=\"wide\"><thead><tr>");
+    // rank, controller, then the metrics in the order of a run's table (the rest as they come).
+    let order = |c: &str| match c {
+        "rank" => 0,
+        _ => 1 + METRIC_ORDER.iter().position(|m| *m == c).unwrap_or(METRIC_ORDER.len()),
+    };
+    cols.sort_by_key(|c| order(c));
+    // As wide as it needs: it scrolls sideways inside the page instead of running off it.
+    html.push_str("<div class=\"hscroll\"><table class=\"wide\"><thead><tr>");
     for c in &cols {
         let u = unit(c);
         let _ = write!(
             html,
-            "<th>{}{}</th>",
-            escape(c),
+            "<th{}>{}{}</th>",
+            key_title(c),
+            label(c),
             if u.is_empty() { String::new() } else { format!(" [{u}]") }
         );
     }
@@ -290,7 +406,7 @@ fn object_table(html: &mut String, rows: &[Value]) {
         }
         html.push_str("</tr>\n");
     }
-    html.push_str("</tbody></table>\n");
+    html.push_str("</tbody></table></div>\n");
 }
 
 fn csv_preview(html: &mut String, path: &Path, max_rows: usize) {
@@ -307,7 +423,10 @@ fn csv_preview(html: &mut String, path: &Path, max_rows: usize) {
     );
     html.push_str("<div class=\"scroll\"><table class=\"wide\"><thead><tr>");
     for c in header.split(',') {
-        let _ = write!(html, "<th>{}</th>", escape(c.trim()));
+        let c = c.trim();
+        let u = unit(c);
+        let u = if u.is_empty() { String::new() } else { format!(" [{u}]") };
+        let _ = write!(html, "<th{}>{}{u}</th>", key_title(c), label(c));
     }
     html.push_str("</tr></thead><tbody>\n");
     for r in rows.iter().take(max_rows) {
@@ -336,6 +455,9 @@ th,td{border:1px solid #d8d8d8;padding:3px 10px;text-align:left}
 th{background:#f2f2f2}
 td.num{font-variant-numeric:tabular-nums;text-align:right}
 .scroll{overflow:auto;max-height:460px}
+.hscroll{overflow-x:auto;max-width:100%}
+.hscroll table,.scroll table{margin:0}
+table.wide th{white-space:nowrap}
 figure{margin:12px 0 22px}
 figure img{max-width:100%;height:auto;border:1px solid #e6e6e6}
 figcaption{color:#555;font-size:0.9em}
@@ -531,6 +653,45 @@ mod tests {
     }
 
     #[test]
+    fn metric_names_are_words() {
+        assert_eq!(label("settling_time"), "settling time (1 cm band)");
+        assert_eq!(label("final_state.theta_dot"), "final dθ/dt");
+        assert_eq!(label("metrics.rms_tau.p95"), "RMS τ, 95th percentile");
+        assert_eq!(label("success_interval_95"), "success rate, 95 % interval");
+        // A scenario key (a varied parameter) stays as written.
+        assert_eq!(label("plant.body_mass"), "<code>plant.body_mass</code>");
+        assert_eq!(unit("metrics.settling_time.mean"), "s");
+        assert_eq!(unit("metrics.settling_time.n"), "");
+        // No summary key twip writes shows as a snake_case key.
+        let sc = twip_sim::Scenario::from_toml_str("[simulation]\nduration = 0.01\n", "test", &[]).unwrap();
+        let s = serde_json::to_value(twip_sim::run_scenario(&sc, false).unwrap().summary).unwrap();
+        let mut rows = Vec::new();
+        flatten("", &s, &mut rows);
+        for (k, _) in rows {
+            assert!(!label(&k).contains('_'), "{k}: {}", label(&k));
+        }
+    }
+
+    #[test]
+    fn an_open_loop_run_reports_no_target_metrics() {
+        let summary = |kind: &str| {
+            serde_json::json!({"controller": kind, "fell": false, "max_abs_theta": 0.9, "target": 10.0,
+                "settling_time": null, "overshoot": 0.0, "final_position_error": 9.83})
+        };
+        let mut html = String::new();
+        metrics_table(&mut html, &summary("open_loop"));
+        assert!(html.contains("max |θ|") && html.contains("Open loop"), "{html}");
+        for gone in ["position target", "settling", "overshoot", "position error", "9.83"] {
+            assert!(!html.contains(&format!(">{gone}")), "{gone}: {html}");
+        }
+        let mut html = String::new();
+        metrics_table(&mut html, &summary("lqr"));
+        assert!(
+            html.contains(">final position error<") && html.contains(">9.83<") && !html.contains("Open loop")
+        );
+    }
+
+    #[test]
     fn an_empty_directory_gives_a_page_that_says_so() {
         let dir = std::env::temp_dir().join(format!("twip-report-unit-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -544,7 +705,12 @@ mod tests {
         .unwrap();
         let html = render(&dir, &dir.join("report.html")).unwrap();
         assert!(html.contains("summary.json could not be read"));
-        assert!(html.contains("<th>controller</th><th>rms_tau [N·m]</th><th>x</th>"), "{html}");
+        assert!(
+            html.contains("<th>controller</th><th title=\"rms_tau\">RMS τ [N·m]</th><th>x</th>"),
+            "{html}"
+        );
+        // Wide tables scroll sideways.
+        assert!(html.contains("<div class=\"hscroll\"><table class=\"wide\">"));
         std::fs::remove_dir_all(&dir).ok();
     }
 }
