@@ -1,7 +1,7 @@
 //! Figures of the studies: histograms and the settling-time ECDF of a sweep, one outcome map per
 //! controller of a region-of-attraction study.
 
-use crate::plot::{Distribution, Heatmap, Scale, ecdf, heatmap, histogram};
+use crate::plot::{Distribution, Heatmap, OUTCOME, Scale, ecdf, heatmap, histogram};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use twip_sim::study::roa::{Outcome, RoaCell};
@@ -46,6 +46,19 @@ pub fn sweep_figures(dir: &Path, rows: &[RunRow], title: &str) -> Result<Vec<Pat
     Ok(written)
 }
 
+/// The outcome map's categories, in the order of their values (0 recovered, 1 not upright, 2
+/// fell, 3 error), coloured by severity: a fall is the strong colour, a run that stayed up but
+/// did not settle upright a calm one.
+fn outcome_scale() -> Scale {
+    let [recovered, not_upright, fell, error] = OUTCOME;
+    Scale::Categorical(vec![
+        ("recovered".into(), recovered),
+        ("not upright".into(), not_upright),
+        ("fell".into(), fell),
+        ("error".into(), error),
+    ])
+}
+
 /// Writes one outcome map per controller (`roa-<controller>.png/.svg`); `cells` are ordered
 /// controller by controller, then theta0, then theta_dot0.
 pub fn roa_figures(
@@ -77,7 +90,7 @@ pub fn roa_figures(
         let h = Heatmap {
             title: format!("{title}: {}", first.controller),
             subtitle: format!(
-                "recovered {recovered} of {} cells ({:.1} %)",
+                "recovered {recovered} of {} cells ({:.1} %) · not upright: did not fall, but not held upright at the end",
                 block.len(),
                 100.0 * recovered as f64 / block.len() as f64
             ),
@@ -87,12 +100,7 @@ pub fn roa_figures(
             xs: theta0.to_vec(),
             ys: theta_dot0.to_vec(),
             values,
-            scale: Scale::Categorical(vec![
-                "recovered".into(),
-                "not upright".into(),
-                "fell".into(),
-                "error".into(),
-            ]),
+            scale: outcome_scale(),
             contours: Vec::new(),
             guides_x: vec![0.0],
             guides_y: vec![0.0],
@@ -101,4 +109,36 @@ pub fn roa_figures(
         written.push(png);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Relative luminance (sRGB weights, no gamma): lower is darker.
+    fn luminance(c: plotters::style::RGBColor) -> f64 {
+        0.2126 * f64::from(c.0) + 0.7152 * f64::from(c.1) + 0.0722 * f64::from(c.2)
+    }
+
+    fn chroma(c: plotters::style::RGBColor) -> u8 {
+        c.0.max(c.1).max(c.2) - c.0.min(c.1).min(c.2)
+    }
+
+    #[test]
+    fn a_fall_stands_out_and_not_upright_is_calm() {
+        let Scale::Categorical(cats) = outcome_scale() else { panic!("not categorical") };
+        let names: Vec<&str> = cats.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["recovered", "not upright", "fell", "error"]);
+        let (recovered, not_upright, fell) = (cats[0].1, cats[1].1, cats[2].1);
+        // Fell: red, the darkest and most saturated; not upright: light, like recovered.
+        assert!(fell.0 > 150 && fell.1 < 60 && fell.2 < 60, "{fell:?}");
+        for other in [recovered, not_upright] {
+            assert!(luminance(fell) < 0.5 * luminance(other) && chroma(fell) > chroma(other));
+        }
+        assert!(luminance(not_upright) > 200.0 && luminance(recovered) > 180.0);
+        // The four are told apart.
+        for (i, a) in cats.iter().enumerate() {
+            assert!(cats[i + 1..].iter().all(|b| b.1 != a.1));
+        }
+    }
 }

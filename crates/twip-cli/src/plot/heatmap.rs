@@ -14,10 +14,16 @@ pub enum Scale {
     /// A colour ramp with a colour bar: diverging (blue–white–red, symmetric about 0) when the
     /// values have both signs, sequential (viridis) otherwise.
     Continuous,
-    /// Values are category indices `0, 1, ..` (rounded) named by these labels; a legend instead of
-    /// a colour bar.
-    Categorical(Vec<String>),
+    /// Values are category indices `0, 1, ..` (rounded) named and coloured by these; a legend
+    /// instead of a colour bar. The colours carry the emphasis: the [`OUTCOME`] colours give
+    /// the good outcome a calm colour and the worst a strong one.
+    Categorical(Vec<(String, RGBColor)>),
 }
+
+/// Colours of outcomes by severity, for [`Scale::Categorical`]: the aim met (light green), fell
+/// short but harmless (light amber), failed (strong red: the one to see first), no result (grey).
+pub const OUTCOME: [RGBColor; 4] =
+    [RGBColor(178, 223, 138), RGBColor(254, 224, 144), RGBColor(202, 0, 32), RGBColor(130, 130, 130)];
 
 /// A grid of values to draw. `values[j * xs.len() + i]` is the value at `(xs[i], ys[j])`; NaN
 /// means "no data" (drawn light grey).
@@ -95,17 +101,6 @@ fn finite_range(v: &[f64]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
 }
 
-/// Light, distinguishable category colours (ColorBrewer "Paired", light members first).
-const CATEGORY: [RGBColor; 8] = [
-    RGBColor(178, 223, 138),
-    RGBColor(251, 154, 153),
-    RGBColor(166, 206, 227),
-    RGBColor(253, 191, 111),
-    RGBColor(202, 178, 214),
-    RGBColor(255, 255, 153),
-    RGBColor(31, 120, 180),
-    RGBColor(227, 26, 28),
-];
 const NO_DATA: RGBColor = RGBColor(225, 225, 225);
 
 fn lerp(a: RGBColor, b: RGBColor, s: f64) -> RGBColor {
@@ -251,7 +246,9 @@ impl Heatmap {
             }
             match &self.scale {
                 Scale::Continuous => cmap(v),
-                Scale::Categorical(_) => CATEGORY[(v.round().max(0.0) as usize) % CATEGORY.len()],
+                Scale::Categorical(cats) => {
+                    cats.get(v.round().max(0.0) as usize).map_or(NO_DATA, |(_, c)| *c)
+                }
             }
         };
         chart.draw_series(self.values.iter().enumerate().map(|(k, &v)| {
@@ -321,16 +318,19 @@ impl Heatmap {
             }
             Scale::Categorical(names) => {
                 let mut y = by0;
-                for (k, name) in names.iter().enumerate() {
-                    let c = CATEGORY[k % CATEGORY.len()];
+                for (name, c) in names {
                     bar.draw(&Rectangle::new([(14, y), (38, y + 20)], c.filled()))?;
                     bar.draw(&Rectangle::new([(14, y), (38, y + 20)], line(GUIDE, 1)))?;
-                    bar.draw(&Text::new(
-                        name.clone(),
-                        (46, y + 10),
-                        font(draw::LEGEND_SIZE).pos(Pos::new(HPos::Left, VPos::Center)),
-                    ))?;
-                    y += 30;
+                    // A long name wraps within the side column.
+                    for l in draw::wrap(name, draw::LEGEND_SIZE, side - 56) {
+                        bar.draw(&Text::new(
+                            l,
+                            (46, y + 10),
+                            font(draw::LEGEND_SIZE).pos(Pos::new(HPos::Left, VPos::Center)),
+                        ))?;
+                        y += draw::LEGEND_SIZE as i32 + 4;
+                    }
+                    y += 30 - (draw::LEGEND_SIZE as i32 + 4);
                 }
                 if self.values.iter().any(|v| !v.is_finite()) {
                     bar.draw(&Rectangle::new([(14, y), (38, y + 20)], NO_DATA.filled()))?;

@@ -32,7 +32,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-pub use heatmap::{Heatmap, Scale, heatmap};
+pub use heatmap::{Heatmap, OUTCOME, Scale, heatmap};
 pub use stack::{OverlayRun, internals, overlay, response};
 pub use stats::{Distribution, ecdf, histogram};
 

@@ -270,7 +270,7 @@ fn heatmap_continuous_and_categorical() {
         })
         .collect();
     cat.values[5] = f64::NAN;
-    cat.scale = Scale::Categorical(vec!["balanced".into(), "fell".into()]);
+    cat.scale = Scale::Categorical(vec![("balanced".into(), OUTCOME[0]), ("fell".into(), OUTCOME[2])]);
     cat.contours.clear();
     let a = heatmap(cat.clone()).unwrap().render(Format::Png).unwrap();
     let b = heatmap(cat).unwrap().render(Format::Png).unwrap();
