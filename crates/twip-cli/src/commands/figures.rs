@@ -119,9 +119,15 @@ pub fn print_outputs(plots: &[PathBuf], gif: Option<&Path>, report: Option<&Path
     }
 }
 
-/// The Table 1 control surface `u_n(e_n, de_n)` on an `n × n` grid over `[-1, 1]²` as a heatmap
-/// with contours, the rule grid (the sets' peaks at 0, ±0.5, ±1) drawn as thin dashed lines.
+/// Grid points per axis the surface figure is evaluated on at least (about two pixels per point):
+/// the figure shows the surface itself, however coarse the CSV's grid.
+const SURFACE_PLOT_GRID: usize = 301;
+
+/// The Table 1 control surface `u_n(e_n, de_n)` over `[-1, 1]²` as a heatmap with labelled
+/// contours, the rule grid (the sets' peaks at 0, ±0.5, ±1) drawn as thin dashed lines. It is
+/// evaluated on `max(n, 301)` points per axis (the CSV keeps its `n × n` grid) and shaded smoothly.
 pub fn fuzzy_surface(n: usize, d: Defuzzifier, method: &str) -> Result<plot::Figure> {
+    let n = n.max(SURFACE_PLOT_GRID);
     let engine = Mamdani::<f64, 5>::table1();
     let at = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
     let xs: Vec<f64> = (0..n).map(at).collect();
@@ -134,7 +140,7 @@ pub fn fuzzy_surface(n: usize, d: Defuzzifier, method: &str) -> Result<plot::Fig
     plot::heatmap(plot::Heatmap {
         title: "Table 1 fuzzy control surface".into(),
         subtitle: format!(
-            "Mamdani, five sets per input, {method} defuzzification, {n} × {n} grid · dashed: the rule grid (set peaks) · contours every 0.2"
+            "Mamdani, five sets per input, {method} defuzzification, evaluated on {n} × {n} points · dashed: the rule grid (set peaks) · contours every 0.2, labelled"
         ),
         x_label: "tilt error e_n (normalized)".into(),
         y_label: "tilt-rate error de_n (normalized)".into(),

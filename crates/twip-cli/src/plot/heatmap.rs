@@ -5,8 +5,11 @@ use super::draw::{self, Areas, DResult, GUIDE, font, line};
 use super::{Figure, Kind};
 use anyhow::{Result, bail};
 use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
+use twip_sim::kinds::display_number;
 
 /// How values map to colours.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,6 +78,38 @@ impl Heatmap {
     }
 }
 
+/// Font size of the contour labels \[px\].
+const CONTOUR_LABEL: u32 = 13;
+
+/// A bitmap drawn at a pixel position (through the backend's `blit_bitmap`).
+struct Raster {
+    at: (i32, i32),
+    size: (u32, u32),
+    rgb: Vec<u8>,
+}
+
+impl<'a> PointCollection<'a, (i32, i32)> for &'a Raster {
+    type Point = &'a (i32, i32);
+    type IntoIter = std::iter::Once<&'a (i32, i32)>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for Raster {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        match pos.next() {
+            Some(p) => backend.blit_bitmap(p, self.size, &self.rgb),
+            None => Ok(()),
+        }
+    }
+}
+
 const WIDTH: u32 = 1000;
 const HEIGHT_BODY: u32 = 760;
 
@@ -136,7 +171,7 @@ const VIRIDIS: [RGBColor; 9] = [
 ];
 
 /// The continuous colour map of a value range: `(lo, hi, colour of value)`.
-fn color_map(values: &[f64]) -> (f64, f64, Box<dyn Fn(f64) -> RGBColor>) {
+pub(super) fn color_map(values: &[f64]) -> (f64, f64, Box<dyn Fn(f64) -> RGBColor>) {
     let (lo, hi) = finite_range(values);
     if !(lo <= hi) {
         return (0.0, 1.0, Box::new(|_| NO_DATA));
@@ -168,6 +203,11 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], v: &[f64], level: f64) -> Vec<[(
     let n = xs.len();
     let mut out = Vec::new();
     let at = |i: usize, j: usize| v[j * n + i];
+    // Values within rounding of the level count as on it (above): a plateau at exactly the
+    // level (a fully firing rule's constant output) then has its edge as the contour, instead of
+    // a dotted trail of tiny loops around values 1e-16 either side.
+    let (lo, hi) = finite_range(v);
+    let tol = if lo < hi { 1e-9 * (hi - lo) } else { 0.0 };
     for j in 0..ys.len().saturating_sub(1) {
         for i in 0..n.saturating_sub(1) {
             // Corners counter-clockwise from bottom-left.
@@ -176,18 +216,21 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], v: &[f64], level: f64) -> Vec<[(
                 continue;
             }
             let p = [(xs[i], ys[j]), (xs[i + 1], ys[j]), (xs[i + 1], ys[j + 1]), (xs[i], ys[j + 1])];
-            let above: [bool; 4] = c.map(|x| x >= level);
-            // Crossing points on edges k = (corner k, corner k+1).
+            let above: [bool; 4] = c.map(|x| x >= level - tol);
+            // Crossing points on edges k = (corner k, corner k+1), always interpolated from the
+            // edge's lower-left end, so the two cells sharing an edge give the same point to the
+            // bit (and contour_lines can join their segments).
             let cross = |k: usize| {
                 let (a, b) = (k, (k + 1) % 4);
-                let s = (level - c[a]) / (c[b] - c[a]);
+                let (a, b) = if p[a] <= p[b] { (a, b) } else { (b, a) };
+                let s = ((level - c[a]) / (c[b] - c[a])).clamp(0.0, 1.0);
                 (p[a].0 + s * (p[b].0 - p[a].0), p[a].1 + s * (p[b].1 - p[a].1))
             };
             let ed: Vec<usize> = (0..4).filter(|&k| above[k] != above[(k + 1) % 4]).collect();
             match ed.len() {
                 2 => out.push([cross(ed[0]), cross(ed[1])]),
                 4 => {
-                    let centre_above = c.iter().sum::<f64>() / 4.0 >= level;
+                    let centre_above = c.iter().sum::<f64>() / 4.0 >= level - tol;
                     // Join the crossings so that the centre's side stays connected.
                     if centre_above == above[0] {
                         out.push([cross(0), cross(1)]);
@@ -204,7 +247,161 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], v: &[f64], level: f64) -> Vec<[(
     out
 }
 
+/// A polyline in data coordinates.
+pub type Polyline = Vec<(f64, f64)>;
+
+/// The contour of `level` as polylines: [`contour_segments`] joined end to end (a closed contour
+/// ends where it starts), so it draws as unbroken lines.
+#[must_use]
+pub fn contour_lines(xs: &[f64], ys: &[f64], v: &[f64], level: f64) -> Vec<Polyline> {
+    use std::collections::BTreeMap;
+    let segs: Vec<[(f64, f64); 2]> =
+        contour_segments(xs, ys, v, level).into_iter().filter(|s| s[0] != s[1]).collect();
+    let key = |p: (f64, f64)| (p.0.to_bits(), p.1.to_bits());
+    let mut at: BTreeMap<(u64, u64), Vec<usize>> = BTreeMap::new();
+    for (i, s) in segs.iter().enumerate() {
+        for p in s {
+            at.entry(key(*p)).or_default().push(i);
+        }
+    }
+    let mut used = vec![false; segs.len()];
+    // The unused segment at `p` other than `from`, and its far end.
+    let next = |p: (f64, f64), used: &[bool]| -> Option<(usize, (f64, f64))> {
+        let i = *at.get(&key(p))?.iter().find(|&&i| !used[i])?;
+        Some((i, if key(segs[i][0]) == key(p) { segs[i][1] } else { segs[i][0] }))
+    };
+    let mut lines = Vec::new();
+    // Open lines first (from an end that only one segment touches), then the closed ones.
+    let starts: Vec<usize> = (0..segs.len())
+        .filter(|&i| segs[i].iter().any(|p| at.get(&key(*p)).is_some_and(|v| v.len() == 1)))
+        .chain(0..segs.len())
+        .collect();
+    for i in starts {
+        if used[i] {
+            continue;
+        }
+        let s = segs[i];
+        let open_end = |p: (f64, f64)| at.get(&key(p)).is_some_and(|v| v.len() == 1);
+        let (first, second) = if open_end(s[1]) && !open_end(s[0]) { (s[1], s[0]) } else { (s[0], s[1]) };
+        used[i] = true;
+        let mut line = vec![first, second];
+        let mut end = second;
+        while let Some((j, far)) = next(end, &used) {
+            used[j] = true;
+            line.push(far);
+            end = far;
+        }
+        lines.push(line);
+    }
+    lines
+}
+
+/// Where to write the value of each contour level: on its longest lines (up to two per level,
+/// each at least `min_len` pixels long; one label per 400 pixels of line, at most three), each
+/// at the first of a few points near its share of the line whose label box (`size(level)`
+/// pixels, centred there) stays inside `area` and clear of the boxes already placed. `px` maps
+/// data to pixels. Returns `(level, pixel centre)`.
+pub fn label_spots(
+    lines: &[(f64, Vec<Polyline>)],
+    px: impl Fn((f64, f64)) -> (i32, i32),
+    size: impl Fn(f64) -> (i32, i32),
+    area: [i32; 4],
+    min_len: f64,
+) -> Vec<(f64, (i32, i32))> {
+    let mut placed: Vec<[i32; 4]> = Vec::new();
+    let mut spots = Vec::new();
+    for (level, chains) in lines {
+        let (w, h) = size(*level);
+        let mut by_len: Vec<(f64, &Polyline)> = chains
+            .iter()
+            .map(|c| {
+                let len = c
+                    .windows(2)
+                    .map(|s| {
+                        let (a, b) = (px(s[0]), px(s[1]));
+                        f64::from(a.0 - b.0).hypot(f64::from(a.1 - b.1))
+                    })
+                    .sum();
+                (len, c)
+            })
+            .filter(|(len, _)| *len >= min_len)
+            .collect();
+        by_len.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (len, chain) in by_len.into_iter().take(2) {
+            let count = (len / 400.0).round().clamp(1.0, 3.0) as usize;
+            for k in 0..count {
+                let share = 1.0 / count as f64;
+                let mid = (k as f64 + 0.5) * share;
+                for f in [0.0, -0.3, 0.3, -0.45, 0.45].map(|d| mid + d * share) {
+                    let (cx, cy) = px(chain[((chain.len() - 1) as f64 * f).round() as usize]);
+                    let b = [cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2];
+                    let inside =
+                        b[0] > area[0] + 4 && b[2] < area[2] - 4 && b[1] > area[1] + 4 && b[3] < area[3] - 4;
+                    let clear =
+                        placed.iter().all(|o| b[2] < o[0] || b[0] > o[2] || b[3] < o[1] || b[1] > o[3]);
+                    if inside && clear {
+                        placed.push(b);
+                        spots.push((*level, (cx, cy)));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    spots
+}
+
+/// `(i, s)` with `c[i] + s (c[i + 1] - c[i]) = x`, `s` in `[0, 1]` (clamped at the ends).
+fn locate(c: &[f64], x: f64) -> (usize, f64) {
+    let n = c.len();
+    if !(x > c[0]) {
+        return (0, 0.0);
+    }
+    if x >= c[n - 1] {
+        return (n - 2, 1.0);
+    }
+    let i = c.partition_point(|&g| g <= x).saturating_sub(1).min(n - 2);
+    (i, (x - c[i]) / (c[i + 1] - c[i]))
+}
+
 impl Heatmap {
+    /// The value at `(x, y)`, interpolated bilinearly between the grid points (the nearest
+    /// grid point's where a neighbour has no data).
+    #[must_use]
+    pub fn value_at(&self, x: f64, y: f64) -> f64 {
+        let n = self.xs.len();
+        let ((i, sx), (j, sy)) = (locate(&self.xs, x), locate(&self.ys, y));
+        let v = |a: usize, b: usize| self.values[b * n + a];
+        let c = [v(i, j), v(i + 1, j), v(i, j + 1), v(i + 1, j + 1)];
+        if c.iter().all(|c| c.is_finite()) {
+            (1.0 - sy) * ((1.0 - sx) * c[0] + sx * c[1]) + sy * ((1.0 - sx) * c[2] + sx * c[3])
+        } else {
+            c[usize::from(sx >= 0.5) + 2 * usize::from(sy >= 0.5)]
+        }
+    }
+
+    /// The continuous scale's colours, one pixel each, for a plotting area of `w × h` pixels
+    /// covering `[x0, x1] × [y0, y1]` (RGB rows, top first): smooth at any grid size.
+    pub(super) fn raster(
+        &self,
+        (w, h): (u32, u32),
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+        cmap: &dyn Fn(f64) -> RGBColor,
+    ) -> Vec<u8> {
+        let mut rgb = Vec::with_capacity(w as usize * h as usize * 3);
+        for py in 0..h {
+            let y = y1 - (f64::from(py) + 0.5) / f64::from(h) * (y1 - y0);
+            for px in 0..w {
+                let x = x0 + (f64::from(px) + 0.5) / f64::from(w) * (x1 - x0);
+                let v = self.value_at(x, y);
+                let c = if v.is_finite() { cmap(v) } else { NO_DATA };
+                rgb.extend([c.0, c.1, c.2]);
+            }
+        }
+        rgb
+    }
+
     pub(super) fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB, Areas> {
         let head = draw::header(root, &self.title, &self.subtitle)?;
         let (_, body) = root.split_vertically(head);
@@ -251,10 +448,22 @@ impl Heatmap {
                 }
             }
         };
-        chart.draw_series(self.values.iter().enumerate().map(|(k, &v)| {
-            let (i, j) = (k % n, k / n);
-            Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color(v).filled())
-        }))?;
+        match self.scale {
+            // A continuous surface is drawn smooth: one colour per pixel, interpolated.
+            Scale::Continuous => {
+                let (xr, yr) = chart.plotting_area().get_pixel_range();
+                let size = ((xr.end - xr.start).max(1) as u32, (yr.end - yr.start).max(1) as u32);
+                let rgb = self.raster(size, (x0, x1), (y0, y1), &cmap);
+                root.draw(&Raster { at: (xr.start, yr.start), size, rgb })?;
+            }
+            // Categories are cells: each is one run's outcome.
+            Scale::Categorical(_) => {
+                chart.draw_series(self.values.iter().enumerate().map(|(k, &v)| {
+                    let (i, j) = (k % n, k / n);
+                    Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color(v).filled())
+                }))?;
+            }
+        }
         for &g in &self.guides_x {
             chart.draw_series(DashedLineSeries::new(
                 [(g, y0), (g, y1)],
@@ -271,13 +480,35 @@ impl Heatmap {
                 line(RGBColor(60, 60, 60), 1),
             ))?;
         }
+        let mut labels = Vec::new();
         if matches!(self.scale, Scale::Continuous) {
-            for &level in &self.contours {
-                let segs = contour_segments(&self.xs, &self.ys, &self.values, level);
-                chart.draw_series(segs.into_iter().map(|s| PathElement::new(s.to_vec(), line(BLACK, 1))))?;
+            let lines: Vec<(f64, Vec<Polyline>)> = self
+                .contours
+                .iter()
+                .map(|&l| (l, contour_lines(&self.xs, &self.ys, &self.values, l)))
+                .collect();
+            for (_, chains) in &lines {
+                chart.draw_series(chains.iter().map(|c| PathElement::new(c.clone(), line(BLACK, 1))))?;
             }
+            let (xr, yr) = chart.plotting_area().get_pixel_range();
+            let size = |l: f64| {
+                let w = super::text::width(f64::from(CONTOUR_LABEL), &display_number(l)).ceil() as i32;
+                (w + 8, CONTOUR_LABEL as i32 + 4)
+            };
+            let px = |p: (f64, f64)| chart.backend_coord(&p);
+            labels = label_spots(&lines, px, size, [xr.start, yr.start, xr.end, yr.end], 60.0)
+                .into_iter()
+                .map(|(l, at)| (l, at, size(l)))
+                .collect();
         }
         let area = draw::frame(root, &chart)?;
+        // Each contour's value on a white patch over its line (after the frame, inside it).
+        let centre = Pos::new(HPos::Center, VPos::Center);
+        for (level, (cx, cy), (w, h)) in labels {
+            let (a, b) = ((cx - w / 2, cy - h / 2), (cx + w / 2, cy + h / 2));
+            root.draw(&Rectangle::new([a, b], WHITE.mix(0.85).filled()))?;
+            root.draw(&Text::new(display_number(level), (cx, cy), font(CONTOUR_LABEL).pos(centre)))?;
+        }
         let (yr_start, yr_end) = (area[1], area[3] + 1);
 
         // The colour bar or the category legend, aligned with the plotting area.
@@ -293,10 +524,14 @@ impl Heatmap {
             Scale::Continuous => {
                 let (bx0, bx1) = (14, 42);
                 let (by1, span) = (bottom, (bottom - by0).max(1));
+                // The ramp as one bitmap (one image in SVG, not a rectangle per pixel row).
+                let bw = (bx1 - bx0) as usize;
+                let mut rgb = Vec::with_capacity(bw * span as usize * 3);
                 for k in 0..span {
-                    let v = hi - (hi - lo) * (k as f64 + 0.5) / span as f64;
-                    bar.draw(&Rectangle::new([(bx0, by0 + k), (bx1, by0 + k + 1)], cmap(v).filled()))?;
+                    let c = cmap(hi - (hi - lo) * (f64::from(k) + 0.5) / f64::from(span));
+                    rgb.extend(std::iter::repeat_n([c.0, c.1, c.2], bw).flatten());
                 }
+                bar.draw(&Raster { at: (bx0, by0), size: (bw as u32, span as u32), rgb })?;
                 bar.draw(&Rectangle::new([(bx0, by0), (bx1, by1)], line(BLACK, 1)))?;
                 let y_of = |v: f64| by0 + ((hi - v) / (hi - lo) * span as f64).round() as i32;
                 let fmt = draw::tick_formatter(lo, hi, 9);

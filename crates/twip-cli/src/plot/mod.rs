@@ -23,6 +23,7 @@ pub mod robot;
 mod signals;
 mod stack;
 mod stats;
+mod svg;
 #[cfg(test)]
 mod tests;
 mod text;
@@ -128,11 +129,14 @@ impl Figure {
             }
             Format::Svg => {
                 let mut svg = String::new();
+                let images = std::rc::Rc::default();
                 {
-                    let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                    let root =
+                        svg::Svg::new(&mut svg, (w, h), std::rc::Rc::clone(&images)).into_drawing_area();
                     self.draw_on(&root).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                     root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 }
+                let mut svg = svg::embed(&svg, &images.borrow());
                 if !svg.ends_with('\n') {
                     svg.push('\n');
                 }
@@ -185,7 +189,7 @@ impl Figure {
 }
 
 /// Encodes an RGB buffer as PNG (deterministic: fixed filter and compression).
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
+pub(super) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(rgb.len() / 16);
     {
         let mut enc = png::Encoder::new(&mut out, w, h);

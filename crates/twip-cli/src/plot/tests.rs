@@ -509,3 +509,99 @@ fn an_open_loop_response_draws_no_reference_and_no_target() {
         response(&tr, &m).unwrap().panels()[2].1.entries.iter().map(|e| e.label.clone()).collect();
     assert_eq!(labels[2], "target 10 m");
 }
+
+/// The Table 1 surface on an `n × n` grid over [-1, 1]², as the surface figure evaluates it.
+fn table1_surface(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let engine = twip_core::fuzzy::Mamdani::<f64, 5>::table1();
+    let xs: Vec<f64> = (0..n).map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64).collect();
+    let v = xs
+        .iter()
+        .flat_map(|&de| xs.iter().map(move |&e| (e, de)))
+        .map(|(e, de)| engine.evaluate(e, de, twip_core::fuzzy::Defuzzifier::Centroid))
+        .collect();
+    (xs, v)
+}
+
+#[test]
+fn contours_are_joined_into_unbroken_lines() {
+    // A circle: one closed line, every segment used once.
+    let xs: Vec<f64> = (0..61).map(|i| -1.5 + i as f64 * 0.05).collect();
+    let v: Vec<f64> = xs.iter().flat_map(|&y| xs.iter().map(move |&x| x * x + y * y)).collect();
+    let lines = heatmap::contour_lines(&xs, &xs, &v, 1.0);
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0].first(), lines[0].last());
+    // (Where the circle passes through a grid point, a cell gives a segment of length zero.)
+    let segments = heatmap::contour_segments(&xs, &xs, &v, 1.0).iter().filter(|s| s[0] != s[1]).count();
+    assert_eq!(lines[0].len(), segments + 1);
+
+    // The Table 1 surface (plateaus, kinks, a saddle-free odd symmetry): every contour line is
+    // closed or ends on the border of the square, never in the middle of it.
+    let (xs, v) = table1_surface(301);
+    let on_border = |p: (f64, f64)| p.0.abs().max(p.1.abs()) > 1.0 - 1e-9;
+    let levels = [-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6];
+    let mut all = Vec::new();
+    for level in levels {
+        let lines = heatmap::contour_lines(&xs, &xs, &v, level);
+        assert!(!lines.is_empty(), "level {level}");
+        for l in &lines {
+            let (a, b) = (l[0], l[l.len() - 1]);
+            assert!(a == b || (on_border(a) && on_border(b)), "level {level}: a line from {a:?} to {b:?}");
+        }
+        all.push((level, lines));
+    }
+    // Every level is labelled (on a 660-pixel square, labels 40 × 17 pixels, none overlapping).
+    let px = |p: (f64, f64)| (((p.0 + 1.0) * 330.0) as i32, ((1.0 - p.1) * 330.0) as i32);
+    let spots = heatmap::label_spots(&all, px, |_| (40, 17), [0, 0, 660, 660], 60.0);
+    for level in levels {
+        assert!(spots.iter().any(|(l, _)| *l == level), "level {level} has no label: {spots:?}");
+    }
+    for (i, a) in spots.iter().enumerate() {
+        for b in &spots[i + 1..] {
+            assert!((a.1.0 - b.1.0).abs() >= 40 || (a.1.1 - b.1.1).abs() >= 17, "{a:?} and {b:?} overlap");
+        }
+    }
+}
+
+#[test]
+fn a_continuous_heatmap_is_smooth_however_coarse_its_grid() {
+    // An 11 × 11 grid of a plane: cells would be 60 pixels wide; the raster changes colour by a
+    // few levels per pixel at most.
+    let h = surface_like(11);
+    assert!((h.value_at(0.05, -0.35) - 0.3).abs() < 1e-12);
+    let (w, ht) = (600u32, 600u32);
+    let (_, _, cmap) = heatmap::color_map(&h.values);
+    let rgb = h.raster((w, ht), (-1.1, 1.1), (-1.1, 1.1), &cmap);
+    assert_eq!(rgb.len(), (w * ht * 3) as usize);
+    let mut worst = 0;
+    for y in 0..ht as usize {
+        for x in 1..w as usize {
+            let (a, b) = ((y * w as usize + x - 1) * 3, (y * w as usize + x) * 3);
+            for c in 0..3 {
+                worst = worst.max(rgb[a + c].abs_diff(rgb[b + c]));
+            }
+        }
+    }
+    assert!(worst <= 4, "a jump of {worst} between neighbouring pixels");
+
+    // In SVG the smooth layer is one embedded image, not a rectangle per cell or pixel.
+    let (xs, values) = table1_surface(301);
+    let fig = heatmap(Heatmap { xs: xs.clone(), ys: xs, values, ..surface_like(3) }).unwrap();
+    let svg = String::from_utf8(fig.render(Format::Svg).unwrap()).unwrap();
+    assert_eq!(svg.matches("<image ").count(), 2, "the surface and the colour bar");
+    assert!(!svg.contains("#010203"), "a placeholder was left");
+    assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
+    assert!(svg.matches("<rect").count() < 50);
+}
+
+#[test]
+fn lines_drawn_right_to_left_are_whole() {
+    use plotters::prelude::*;
+    let mut rgb = vec![255u8; 40 * 10 * 3];
+    {
+        let root = text::Bitmap::new(&mut rgb, (40, 10)).into_drawing_area();
+        root.draw(&PathElement::new(vec![(35, 5), (20, 5), (5, 5)], ShapeStyle::from(&BLACK))).unwrap();
+        root.present().unwrap();
+    }
+    let row: Vec<bool> = (0..40).map(|x| rgb[(5 * 40 + x) * 3] == 0).collect();
+    assert!(row[5..=35].iter().all(|&b| b), "{row:?}");
+}

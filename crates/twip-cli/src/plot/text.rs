@@ -4,7 +4,8 @@
 //! position truncated per glyph, which spaces letters unevenly ("Lamb da") at figure sizes. This
 //! wrapper passes every drawing call through to [`BitMapBackend`] except text, which it lays out
 //! itself: sub-pixel pen positions, kerning, bearings, and the font size taken as pixels per em
-//! (as SVG does, so the PNG and SVG of a figure have the same text size).
+//! (as SVG does, so the PNG and SVG of a figure have the same text size). It also turns
+//! axis-parallel lines the right way round before passing them on (see `draw_line`).
 
 use super::font;
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
@@ -82,6 +83,14 @@ impl DrawingBackend for Bitmap<'_> {
         to: BackendCoord,
         style: &S,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        // plotters-bitmap 0.3.7 fills a 1-pixel horizontal line as the rectangle from `from` to
+        // `to`, which is empty when it runs right to left: contour lines (and any path drawn
+        // leftwards) came out dotted. Draw every axis-parallel line in increasing order.
+        let (from, to) = if (from.1 == to.1 && from.0 > to.0) || (from.0 == to.0 && from.1 > to.1) {
+            (to, from)
+        } else {
+            (from, to)
+        };
         self.inner.draw_line(from, to, style)
     }
 
