@@ -46,7 +46,8 @@ fn frames(w: u32, h: u32, rgb: &[u8]) -> Vec<[i64; 4]> {
         .collect()
 }
 
-/// Checks a stacked time-series PNG: size, ink, white margins, curves only inside the panels.
+/// Checks a stacked time-series PNG: size, ink, white margins, curves only inside the panels
+/// (legend swatches only in the key band above a panel, between it and the panel before).
 fn check_stack_png(path: &Path, panels: std::ops::RangeInclusive<usize>) -> (u32, u32) {
     let (w, h, rgb) = decode_png(path);
     assert_eq!(w, 1200, "{}", path.display());
@@ -64,8 +65,12 @@ fn check_stack_png(path: &Path, panels: std::ops::RangeInclusive<usize>) -> (u32
             }
             if saturated(p) {
                 let (x, y) = (i64::from(x), i64::from(y));
+                let key = (0..f.len()).any(|k| {
+                    let above = if k == 0 { 0 } else { f[k - 1][3] + 2 };
+                    x >= f[k][0] && x <= f[k][2] && y >= above && y <= f[k][1] - 4
+                });
                 let inside =
-                    f.iter().any(|r| x >= r[0] - 1 && x <= r[2] + 1 && y >= r[1] - 1 && y <= r[3] + 1);
+                    key || f.iter().any(|r| x >= r[0] - 1 && x <= r[2] + 1 && y >= r[1] - 1 && y <= r[3] + 1);
                 assert!(
                     inside,
                     "{}: curve pixel {p:?} at ({x}, {y}) outside the panels {f:?}",
