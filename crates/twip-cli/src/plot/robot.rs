@@ -8,6 +8,7 @@ use super::gif::{GifWriter, Palette, threads};
 use anyhow::{Result, anyhow, bail};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use twip_sim::kinds::display_number as shown;
 
 /// What to animate.
 #[derive(Clone, Debug, PartialEq)]
@@ -173,7 +174,7 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
     let mut out = GifWriter::new(w, h, Palette::new(&colors))?;
     let err = |e: DrawingAreaErrorKind<_>| anyhow!("drawing an animation frame: {e}");
     let caption = {
-        let mut c = format!("r = {r} m, body 2l = {} m", 2.0 * l);
+        let mut c = format!("r = {} m, body 2l = {} m", shown(r), shown(2.0 * l));
         if wheel_zoom > 1.01 {
             c.push_str(&format!("; wheel drawn {wheel_zoom:.1}× larger for visibility"));
         }
@@ -233,7 +234,7 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
                     ))
                     .map_err(err)?;
                     root.draw(&Text::new(
-                        format!("target {} m", twip_sim::kinds::display_number(tg)),
+                        format!("target {} m", shown(tg)),
                         (qx + 30, top + 2),
                         font(15).color(&TARGET),
                     ))
