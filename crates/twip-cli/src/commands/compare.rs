@@ -2,7 +2,7 @@
 
 use super::{figures, write_run};
 use crate::BadInput;
-use crate::output::{ensure_dir, write_atomic};
+use crate::output::{OutDir, write_atomic};
 use crate::plot::{self, Meta};
 use anyhow::{Context, Result};
 use clap::Args;
@@ -33,14 +33,19 @@ pub struct CompareArgs {
     /// Scenario overrides, applied to every run after the controller table is replaced.
     #[command(flatten)]
     pub scenario_args: crate::cli::ScenarioArgs,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: crate::cli::ForceArgs,
 }
 
 /// Help text after the options.
 pub const AFTER_HELP: &str = "\
-Each controller runs with its own defaults on the same plant, initial state, reference,
-disturbances and seed: the file's [controller] table is replaced by { kind = K } and the file's
-[controller.nominal] (the controllers' belief of the plant). --set applies to every run, so
---set controller.<key> works only for a key every listed kind accepts (e.g. nominal.*).
+Every controller runs on the same plant, initial state, reference, disturbances and seed, and with
+the same belief of the plant ([controller.nominal], which defaults to [plant]). The file's own kind
+runs with the file's [controller] settings; every other kind with its own defaults (its table is
+replaced by { kind = K } and the belief). --set controller.<key> applies to the listed kinds that
+have that key (`twip controllers KIND` lists them) and is refused when none has it; other --set
+keys apply to every run.
 
 Writes DIR/<kind>/ (trajectory.csv, summary.json, scenario.toml, figures) for every kind,
 DIR/comparison.csv and DIR/comparison.json (one row per kind, summary.json's metric names) and
@@ -173,12 +178,22 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let set = &a.scenario_args.set;
     // The file as written must be a valid scenario (errors carry its own lines and keys); the
     // overrides are for the compared kinds, so they are checked per kind below.
-    Scenario::from_file(&a.scenario, &[])?;
+    let own_kind = Scenario::from_file(&a.scenario, &[])?.controller.kind();
     let kinds = kinds(&a.controllers)?;
+    let sets = twip_sim::scenario::overrides_for_kinds(&kinds, set).map_err(BadInput)?;
     let scenarios = kinds
         .iter()
-        .map(|k| Scenario::from_file_for_kind(&a.scenario, set, k))
+        .zip(&sets)
+        .map(|(k, set)| Scenario::from_file_for_kind(&a.scenario, set, k))
         .collect::<Result<Vec<_>, _>>()?;
+    for sc in &scenarios {
+        super::print_notes(&sc.notes);
+    }
+    let dest = a.out.clone().unwrap_or_else(|| {
+        let stem = a.scenario.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+        PathBuf::from("out").join(format!("compare-{stem}"))
+    });
+    let out = OutDir::prepare(&dest, a.force.force)?;
     // One thread per controller; results in the order of `kinds`.
     let runs: Vec<Run> = std::thread::scope(|scope| {
         let handles: Vec<_> =
@@ -200,11 +215,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .collect::<Result<Vec<_>>>()
     })?;
 
-    let dir = a.out.clone().unwrap_or_else(|| {
-        let stem = a.scenario.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
-        PathBuf::from("out").join(format!("compare-{stem}"))
-    });
-    ensure_dir(&dir)?;
+    let dir = out.path();
     // Per-controller directories in parallel too (drawing the figures dominates).
     std::thread::scope(|scope| {
         let handles: Vec<_> = scenarios
@@ -213,7 +224,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .map(|(sc, run)| {
                 let sub = dir.join(sc.controller.kind());
                 scope.spawn(move || -> Result<()> {
-                    write_run(&sub, sc, run).with_context(|| format!("writing {}", sub.display()))?;
+                    write_run(&sub, sc, run, 1).with_context(|| format!("writing {}", sub.display()))?;
                     figures::write_scenario(&sub, sc)?;
                     if !a.no_plots {
                         figures::write_figures(&sub, sc, run)?;
@@ -235,19 +246,26 @@ pub fn run(a: CompareArgs) -> Result<()> {
     write_atomic(&dir.join("comparison.json"), text.as_bytes())?;
     write_atomic(&dir.join("comparison.csv"), csv(&rows).as_bytes())?;
     if !a.no_plots {
-        write_overlay(&dir, &scenarios, &runs, &order)?;
+        write_overlay(dir, &scenarios, &runs, &order, own_kind)?;
     }
+    out.commit()?;
 
     let name = scenarios.first().map_or_else(String::new, |s| s.name.clone());
     println!("## {name}\n");
     print!("{}", markdown(&ranked));
-    println!("\nresults in: {}", dir.display());
+    println!("\nresults in: {}", dest.display());
     Ok(())
 }
 
 /// `comparison.png/.svg`: every run in the response layout, in rank order (each kind in its own
 /// fixed style; runs that fell are cut to the axes of the others).
-fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usize]) -> Result<()> {
+fn write_overlay(
+    dir: &Path,
+    scenarios: &[Scenario],
+    runs: &[Run],
+    order: &[usize],
+    own_kind: &str,
+) -> Result<()> {
     let labels: Vec<String> = order
         .iter()
         .enumerate()
@@ -274,7 +292,10 @@ fn write_overlay(dir: &Path, scenarios: &[Scenario], runs: &[Run], order: &[usiz
         .filter_map(|&i| runs.get(i).filter(|r| r.summary.fell).and(scenarios.get(i)))
         .map(|s| s.controller.kind())
         .collect();
-    let mut subtitle = format!("{} controllers, each with its own defaults", series.len());
+    let mut subtitle = format!(
+        "{} controllers: {own_kind} with the file's settings, the others with their own defaults",
+        series.len()
+    );
     if !fell.is_empty() {
         subtitle.push_str(&format!(" · fell: {}", fell.join(", ")));
     }

@@ -2,8 +2,7 @@
 //! not blank, curves inside the axes, byte-identical across runs, and the report robust to
 //! whatever a directory holds.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 
 /// A short Fig. 4 run (2 s) into `dir/res`, with `extra` arguments.
@@ -173,7 +172,8 @@ fn fuzzy_surface_plot_png_and_svg() {
     assert!(ink(&rgb) > 0.4, "the heatmap should fill most of the figure");
     let o = twip(&dir, &["fuzzy", "surface", "--plot", "s.svg"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).starts_with("e_n,de_n,u_n"));
+    // With --plot and no --out only the figure is written (no table on the terminal).
+    assert_eq!(stdout(&o), "figure:       s.svg\n");
     check_svg(&dir.join("s.svg"), w, h);
     let svg = std::fs::read_to_string(dir.join("s.svg")).unwrap();
     assert!(svg.contains("Table 1 fuzzy control surface"));
