@@ -28,14 +28,22 @@ pub fn subtitle(sc: &Scenario) -> String {
     parts.join(" · ")
 }
 
-/// The figures' metadata for a run.
+/// The figures' metadata for a run (an open-loop run has no position target to draw).
 #[must_use]
 pub fn meta(sc: &Scenario, run: &Run) -> Meta {
     let mut subtitle = subtitle(sc);
     if let Some(t) = run.summary.fall_time {
         subtitle.push_str(&format!(" · FELL at t = {t:.3} s"));
     }
-    Meta { title: sc.name.clone(), subtitle, target: Some(run.summary.target) }
+    let kind = sc.controller.kind();
+    let open_loop = !super::outcome::closes_loop(kind);
+    Meta {
+        title: sc.name.clone(),
+        subtitle,
+        target: (!open_loop).then_some(run.summary.target),
+        kind: Some(kind.to_string()),
+        open_loop,
+    }
 }
 
 /// Writes `dir/scenario.toml`: the scenario file as read, with the `--set` overrides as comments.
@@ -75,8 +83,10 @@ pub fn write_figures(dir: &Path, sc: &Scenario, run: &Run) -> Result<Vec<PathBuf
 pub fn animation(sc: &Scenario, run: &Run) -> Option<robot::Animation> {
     let tr = run.trajectory.as_ref()?;
     let mut a = robot::Animation::new(tr.column("t")?, tr.column("x")?, tr.column("theta")?);
-    a.x_ref = tr.column("x_ref");
-    a.target = Some(run.summary.target);
+    // An open-loop run follows no reference and has no target.
+    let closed = super::outcome::closes_loop(sc.controller.kind());
+    a.x_ref = tr.column("x_ref").filter(|_| closed);
+    a.target = closed.then_some(run.summary.target);
     a.wheel_radius = sc.params.wheel_radius;
     a.com_distance = sc.params.com_distance;
     a.title = sc.name.clone();
@@ -109,9 +119,15 @@ pub fn print_outputs(plots: &[PathBuf], gif: Option<&Path>, report: Option<&Path
     }
 }
 
-/// The Table 1 control surface `u_n(e_n, de_n)` on an `n × n` grid over `[-1, 1]²` as a heatmap
-/// with contours, the rule grid (the sets' peaks at 0, ±0.5, ±1) drawn as thin dashed lines.
+/// Grid points per axis the surface figure is evaluated on at least (about two pixels per point):
+/// the figure shows the surface itself, however coarse the CSV's grid.
+const SURFACE_PLOT_GRID: usize = 301;
+
+/// The Table 1 control surface `u_n(e_n, de_n)` over `[-1, 1]²` as a heatmap with labelled
+/// contours, the rule grid (the sets' peaks at 0, ±0.5, ±1) drawn as thin dashed lines. It is
+/// evaluated on `max(n, 301)` points per axis (the CSV keeps its `n × n` grid) and shaded smoothly.
 pub fn fuzzy_surface(n: usize, d: Defuzzifier, method: &str) -> Result<plot::Figure> {
+    let n = n.max(SURFACE_PLOT_GRID);
     let engine = Mamdani::<f64, 5>::table1();
     let at = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
     let xs: Vec<f64> = (0..n).map(at).collect();
@@ -124,7 +140,7 @@ pub fn fuzzy_surface(n: usize, d: Defuzzifier, method: &str) -> Result<plot::Fig
     plot::heatmap(plot::Heatmap {
         title: "Table 1 fuzzy control surface".into(),
         subtitle: format!(
-            "Mamdani, five sets per input, {method} defuzzification, {n} × {n} grid · dashed: the rule grid (set peaks) · contours every 0.2"
+            "Mamdani, five sets per input, {method} defuzzification, evaluated on {n} × {n} points · dashed: the rule grid (set peaks) · contours every 0.2, labelled"
         ),
         x_label: "tilt error e_n (normalized)".into(),
         y_label: "tilt-rate error de_n (normalized)".into(),

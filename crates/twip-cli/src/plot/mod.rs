@@ -8,8 +8,10 @@
 //! series to what a pixel column can show, histogram bins and contour lines.
 //!
 //! - [`response`]: the paper's figure layout (θ, θ − θ_ref, x with target and x_ref, ẋ, τ);
-//! - [`internals`]: the controller signals beyond the fixed columns, one panel per group;
-//! - [`overlay`]: several runs in the response layout, with a legend;
+//! - [`internals`]: the controller signals beyond the fixed columns, one panel per group of one
+//!   unit (`signals.rs` says what each signal is);
+//! - [`overlay`]: several runs in the response layout, one fixed style per controller kind, the
+//!   axes set by the runs that did not fall;
 //! - [`heatmap()`]: a continuous or categorical grid over two axes, with contour and guide lines;
 //! - [`histogram`] and [`ecdf`]: distributions of a sample (Monte Carlo sweeps).
 
@@ -18,8 +20,10 @@ mod font;
 mod gif;
 mod heatmap;
 pub mod robot;
+mod signals;
 mod stack;
 mod stats;
+mod svg;
 #[cfg(test)]
 mod tests;
 mod text;
@@ -29,8 +33,8 @@ use anyhow::{Context, Result, anyhow, bail};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-pub use heatmap::{Heatmap, Scale, heatmap};
-pub use stack::{internals, overlay, response};
+pub use heatmap::{Heatmap, OUTCOME, Scale, heatmap};
+pub use stack::{OverlayRun, internals, overlay, response};
 pub use stats::{Distribution, ecdf, histogram};
 
 /// What a time-series figure says about its run.
@@ -42,6 +46,10 @@ pub struct Meta {
     pub subtitle: String,
     /// The position target \[m\], drawn as a horizontal line in the x panel.
     pub target: Option<f64>,
+    /// The controller kind (its internal signals' units depend on it; `None`: unknown).
+    pub kind: Option<String>,
+    /// The run is open loop: it follows no reference, so neither `x_ref` nor the target is drawn.
+    pub open_loop: bool,
 }
 
 /// An output file format.
@@ -96,6 +104,15 @@ impl Figure {
         (self.width, self.height)
     }
 
+    /// A stacked figure's panels: axis range and key, top to bottom (empty for other figures).
+    #[cfg(test)]
+    pub(crate) fn panels(&self) -> Vec<((f64, f64), draw::Key)> {
+        match &self.kind {
+            Kind::Stack(s) => s.panels(),
+            _ => Vec::new(),
+        }
+    }
+
     /// The figure as the bytes of a PNG or SVG file.
     pub fn render(&self, format: Format) -> Result<Vec<u8>> {
         font::register()?;
@@ -112,11 +129,14 @@ impl Figure {
             }
             Format::Svg => {
                 let mut svg = String::new();
+                let images = std::rc::Rc::default();
                 {
-                    let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                    let root =
+                        svg::Svg::new(&mut svg, (w, h), std::rc::Rc::clone(&images)).into_drawing_area();
                     self.draw_on(&root).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                     root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 }
+                let mut svg = svg::embed(&svg, &images.borrow());
                 if !svg.ends_with('\n') {
                     svg.push('\n');
                 }
@@ -169,7 +189,7 @@ impl Figure {
 }
 
 /// Encodes an RGB buffer as PNG (deterministic: fixed filter and compression).
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
+pub(super) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(rgb.len() / 16);
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
