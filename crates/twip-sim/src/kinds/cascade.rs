@@ -29,8 +29,8 @@ const SHARED: [KeyDoc; 8] = [
     key("theta_max", "0.4", "largest tilt reference [rad], in (0, π/2)", true),
     key(
         "nominal.*",
-        "the paper's robot",
-        "the controller's belief of the plant ([controller.nominal])",
+        "[plant]",
+        "the controller's belief of the plant ([controller.nominal]; from = \"paper\" for the paper's robot)",
         true,
     ),
 ];

@@ -13,7 +13,7 @@ use twip_core::{ParamError, Params};
 
 const KEYS: [KeyDoc; 2] = [
     key("poles", "[-5, -5.5, -6, -6.5]", "poles of the outer loop after linearizing the tilt [rad/s]", false),
-    key("nominal.*", "the paper's robot", "the belief the linearization and the design use", true),
+    key("nominal.*", "[plant]", "the belief the linearization and the design use", true),
 ];
 
 /// Partial feedback linearization.

@@ -8,12 +8,8 @@ use serde::Deserialize;
 use twip_core::fuzzy::{FuzzyBalance, FuzzyBalanceConfig};
 use twip_core::{ParamError, Params};
 
-const NOMINAL: [KeyDoc; 1] = [key(
-    "nominal.*",
-    "the paper's robot",
-    "the controller's belief (accepted for comparisons, unused)",
-    true,
-)];
+const NOMINAL: [KeyDoc; 1] =
+    [key("nominal.*", "[plant]", "the controller's belief (accepted for comparisons, unused)", true)];
 
 /// The Table 1 balance loop.
 pub(super) static ENTRY: KindEntry = KindEntry {

@@ -18,7 +18,7 @@ const KEYS: [KeyDoc; 6] = [
     key("position_kp", "0.5", "position loop gain [rad/m]", true),
     key("position_kd", "0.3", "velocity gain of the position loop [rad·s/m]", true),
     key("theta_max", "0.3", "largest tilt reference [rad], in (0, π/2)", true),
-    key("nominal.*", "the paper's robot", "accepted for comparisons, unused", true),
+    key("nominal.*", "[plant]", "accepted for comparisons, unused", true),
 ];
 
 /// PD + fuzzy.

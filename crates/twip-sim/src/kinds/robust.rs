@@ -38,7 +38,7 @@ const KEYS: [KeyDoc; 12] = [
     key("adapt.leak", "0.1 (when on)", "leakage [1/s]", false),
     key("adapt.rho0", "rho", "initial and resting bound", false),
     key("adapt.rho_max", "max(rho, 1)", "cap on the bound", false),
-    key("nominal.*", "the paper's robot", "the controller's belief of the plant", true),
+    key("nominal.*", "[plant]", "the controller's belief of the plant", true),
 ];
 
 /// The literal law.

@@ -13,7 +13,7 @@ use twip_core::{ParamError, Params, linearize};
 const LQR_KEYS: [KeyDoc; 3] = [
     key("q", "[10, 10, 1, 0.1]", "diagonal of the state weight Q for [x, θ, ẋ, θ̇]", false),
     key("r", "10", "input weight r", true),
-    key("nominal.*", "the paper's robot", "the belief K is designed on", true),
+    key("nominal.*", "[plant]", "the belief K is designed on", true),
 ];
 
 const POLE_KEYS: [KeyDoc; 2] = [
@@ -23,7 +23,7 @@ const POLE_KEYS: [KeyDoc; 2] = [
         "closed-loop poles [rad/s]: numbers or [re, im] pairs (with their conjugates)",
         false,
     ),
-    key("nominal.*", "the paper's robot", "the belief K is designed on", true),
+    key("nominal.*", "[plant]", "the belief K is designed on", true),
 ];
 
 /// Continuous-time LQR.

@@ -17,7 +17,7 @@ const KEYS: [KeyDoc; 5] = [
     key("r", "10", "input weight r of every local LQR design", true),
     key("theta_m", "1", "tilt of the outer rules [rad], in (0, π/2)", true),
     key("membership", "\"triangular\"", "\"triangular\" or \"gaussian\"", false),
-    key("nominal.*", "the paper's robot", "the belief the local models are taken from", true),
+    key("nominal.*", "[plant]", "the belief the local models are taken from", true),
 ];
 
 /// Takagi–Sugeno.
