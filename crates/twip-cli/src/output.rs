@@ -21,11 +21,22 @@ fn temporary(path: &Path) -> PathBuf {
 }
 
 /// Writes `path` atomically through `write` (a buffered temporary file in the same folder,
-/// then a rename); the temporary is removed on error and on a signal.
+/// then a rename); the temporary is removed on error and on a signal. A `path` that exists and is
+/// not a regular file (`/dev/null`, `/dev/stdout`, a FIFO) is written in place: renaming onto it
+/// would replace the device with a file (as root, for every program on the machine).
 pub fn write_atomic_with(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
+    if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        let f = fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        let mut w = BufWriter::new(f);
+        write(&mut w).and_then(|()| w.flush()).with_context(|| format!("cannot write {}", path.display()))?;
+        return Ok(());
+    }
     let tmp = temporary(path);
     let _registered = interrupt::register(Cleanup { files: vec![tmp.clone()], ..Cleanup::default() });
     let result = (|| -> Result<()> {
@@ -49,6 +60,19 @@ pub fn write_atomic_with(
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+#[cfg(test)]
+mod device_tests {
+    /// `--out /dev/null` writes into the device, and leaves it a device.
+    #[cfg(unix)]
+    #[test]
+    fn writing_to_a_device_keeps_the_device() {
+        use std::os::unix::fs::FileTypeExt;
+        let null = std::path::Path::new("/dev/null");
+        super::write_atomic(null, b"discarded").unwrap();
+        assert!(std::fs::metadata(null).unwrap().file_type().is_char_device());
+    }
 }
 
 /// Creates a folder (and its parents) inside a staging folder.
