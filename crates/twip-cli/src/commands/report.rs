@@ -494,7 +494,7 @@ pub fn render(dir: &Path, out: &Path) -> Result<String> {
     render_as(dir, out, dir)
 }
 
-/// [`render`] of `dir`, naming it `shown`.
+/// `render` of `dir`, naming it `shown`.
 fn render_as(dir: &Path, out: &Path, shown: &Path) -> Result<String> {
     let summary = read_json(&dir.join("summary.json"));
     let comparison = read_json(&dir.join("comparison.json"));

@@ -22,7 +22,7 @@ use twip_core::State;
 use twip_core::lanes::rk4_step_pair;
 
 /// Two independent runs (recording off) advanced in lock step: sample A, sample B, advance A,
-/// advance B. Each result is exactly what [`simulate`] returns for that run alone (see the
+/// advance B. Each result is exactly what [`simulate`](crate::simulate::simulate) returns for that run alone (see the
 /// [module](self) for how).
 pub fn simulate_pair<C: SimController>(
     (setup_a, controller_a): (Setup<'_>, &mut C),
@@ -61,7 +61,7 @@ pub fn simulate_pair<C: SimController>(
     (finish(a, ended_a), finish(b, ended_b))
 }
 
-/// [`run_scenario`](crate::simulate::run_scenario) of two scenarios (recording off), advanced in
+/// [`run_scenario`] of two scenarios (recording off), advanced in
 /// lock step by [`simulate_pair`]: each result is the one `run_scenario(sc, false)` gives, the
 /// two together faster on one core than one after the other (what sweeps use).
 pub fn run_scenario_pair(a: &Scenario, b: &Scenario) -> (Result<Run, SimError>, Result<Run, SimError>) {
