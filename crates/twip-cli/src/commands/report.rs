@@ -7,7 +7,7 @@
 
 use crate::BadInput;
 use crate::cli::ReportArgs;
-use crate::output::{write_atomic, write_file};
+use crate::output::{base64, write_atomic, write_file};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -41,22 +41,6 @@ pub fn write_staged(dir: &Path, shown: &Path) -> Result<()> {
     let out = dir.join("report.html");
     let html = render_as(dir, &out, shown)?;
     write_atomic(&out, html.as_bytes()).with_context(|| format!("writing the report {}", out.display()))
-}
-
-/// Standard base64 (RFC 4648, with padding).
-#[must_use]
-pub fn base64(bytes: &[u8]) -> String {
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for c in bytes.chunks(3) {
-        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        s.push(A[(n >> 18) as usize & 63] as char);
-        s.push(A[(n >> 12) as usize & 63] as char);
-        s.push(if c.len() > 1 { A[(n >> 6) as usize & 63] as char } else { '=' });
-        s.push(if c.len() > 2 { A[n as usize & 63] as char } else { '=' });
-    }
-    s
 }
 
 /// Escapes text for HTML content and attribute values.

@@ -8,6 +8,7 @@
 //! keeps the PNG; [`embed`] then puts each image where its placeholder is, so the layer keeps its
 //! place in the drawing order (under contours, guides and the frame).
 
+use crate::output::base64;
 use plotters::prelude::*;
 use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
 use std::cell::RefCell;
@@ -27,21 +28,6 @@ impl<'a> Svg<'a> {
     pub fn new(buf: &'a mut String, size: (u32, u32), images: Rc<RefCell<Vec<String>>>) -> Self {
         Self { inner: SVGBackend::with_string(buf, size), images }
     }
-}
-
-/// Standard base64 (RFC 4648, with padding).
-fn base64(bytes: &[u8]) -> String {
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for c in bytes.chunks(3) {
-        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        s.push(A[(n >> 18) as usize & 63] as char);
-        s.push(A[(n >> 12) as usize & 63] as char);
-        s.push(if c.len() > 1 { A[(n >> 6) as usize & 63] as char } else { '=' });
-        s.push(if c.len() > 2 { A[n as usize & 63] as char } else { '=' });
-    }
-    s
 }
 
 /// Replaces each placeholder of `svg` by its image, in order.
