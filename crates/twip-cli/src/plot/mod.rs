@@ -19,6 +19,7 @@ mod draw;
 mod font;
 mod gif;
 mod heatmap;
+mod legend;
 pub mod robot;
 mod signals;
 mod stack;

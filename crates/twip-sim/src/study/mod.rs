@@ -32,6 +32,7 @@ pub mod csv;
 pub mod dist;
 pub mod merge;
 pub mod roa;
+pub mod runs;
 pub mod stats;
 pub mod sweep;
 
