@@ -1,20 +1,62 @@
-//! Allocation-free ODE steppers for the 4-state plant: RK4, semi-implicit Euler and adaptive
-//! Dormand–Prince 5(4).
+//! Allocation-free ODE steppers for the plant's state: RK4, semi-implicit Euler and adaptive
+//! Dormand–Prince 5(4), for the planar [`State`] and the spatial
+//! [`SpatialState`](crate::spatial::SpatialState) alike (anything that is an [`OdeState`]).
 //!
 //! They live in the core (not in the simulator) so that firmware running an on-target closed loop
 //! integrates with exactly the same code. The steppers own neither the system nor a result buffer.
 
 use crate::arith::Arith;
 use crate::{Real, State};
+use core::ops::{Add, Mul, Sub};
 
-/// A continuous-time system `s_dot = f(t, s)`: a pure function of time and state.
-pub trait System<T: Arith> {
-    /// The time derivative of `s` at time `t`.
-    fn derivative(&self, t: T, s: &State<T>) -> State<T>;
+/// A state the integrators can step: a fixed-size vector of positions and their rates, with
+/// `+`, `-` and scaling (implemented by the planar [`State`] and the spatial
+/// [`SpatialState`](crate::spatial::SpatialState)).
+pub trait OdeState<T>: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<T, Output = Self> {
+    /// The number of components.
+    const DIM: usize;
+    /// Component `i` in the state's conventional order (zero past [`DIM`](Self::DIM)).
+    fn component(&self, i: usize) -> T;
+    /// `true` when every component is finite.
+    fn all_finite(&self) -> bool;
+    /// The semi-implicit Euler update from the derivative `d`: every rate first
+    /// (`rate += h d_rate`), then every position with the new rates (`pos += h rate_new`).
+    fn symplectic_euler(&self, d: &Self, h: T) -> Self;
 }
 
-impl<T: Arith, F: Fn(T, &State<T>) -> State<T>> System<T> for F {
-    fn derivative(&self, t: T, s: &State<T>) -> State<T> {
+impl<T: Real> OdeState<T> for State<T> {
+    const DIM: usize = 4;
+    #[inline]
+    fn component(&self, i: usize) -> T {
+        match i {
+            0 => self.x,
+            1 => self.theta,
+            2 => self.x_dot,
+            3 => self.theta_dot,
+            _ => T::zero(),
+        }
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.is_finite()
+    }
+    #[inline]
+    fn symplectic_euler(&self, d: &Self, h: T) -> Self {
+        let x_dot = self.x_dot + h * d.x_dot;
+        let theta_dot = self.theta_dot + h * d.theta_dot;
+        State::new(self.x + h * x_dot, self.theta + h * theta_dot, x_dot, theta_dot)
+    }
+}
+
+/// A continuous-time system `s_dot = f(t, s)`: a pure function of time and state (the planar
+/// [`State`] unless `S` says otherwise).
+pub trait System<T: Arith, S = State<T>> {
+    /// The time derivative of `s` at time `t`.
+    fn derivative(&self, t: T, s: &S) -> S;
+}
+
+impl<T: Arith, S, F: Fn(T, &S) -> S> System<T, S> for F {
+    fn derivative(&self, t: T, s: &S) -> S {
         self(t, s)
     }
 }
@@ -34,7 +76,11 @@ pub enum Integrator {
 /// One classical RK4 step of size `h` from `(t, s)`.
 #[must_use]
 #[inline(always)]
-pub fn rk4_step<T: Arith, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> State<T> {
+pub fn rk4_step<T: Arith, V, S>(sys: &S, t: T, s: &V, h: T) -> V
+where
+    V: Copy + Add<Output = V> + Mul<T, Output = V>,
+    S: System<T, V>,
+{
     let half = T::splat(0.5);
     let k1 = sys.derivative(t, s);
     let k2 = sys.derivative(t + half * h, &(*s + k1 * (half * h)));
@@ -45,11 +91,9 @@ pub fn rk4_step<T: Arith, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> St
 
 /// One semi-implicit Euler step: `v += h a(t, x, v)`, then `x += h v_new`.
 #[must_use]
-pub fn euler_step<T: Real, S: System<T>>(sys: &S, t: T, s: &State<T>, h: T) -> State<T> {
+pub fn euler_step<T: Real, V: OdeState<T>, S: System<T, V>>(sys: &S, t: T, s: &V, h: T) -> V {
     let d = sys.derivative(t, s);
-    let x_dot = s.x_dot + h * d.x_dot;
-    let theta_dot = s.theta_dot + h * d.theta_dot;
-    State::new(s.x + h * x_dot, s.theta + h * theta_dot, x_dot, theta_dot)
+    s.symplectic_euler(&d, h)
 }
 
 /// Settings of the adaptive Dormand–Prince integrator.
@@ -94,9 +138,9 @@ impl core::error::Error for StepError {}
 
 /// Result of [`dopri5_advance`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dopri5Outcome<T> {
+pub struct Dopri5Outcome<T, V = State<T>> {
     /// State at the end of the interval.
-    pub state: State<T>,
+    pub state: V,
     /// Suggested first substep for the next interval.
     pub next_h: T,
     /// Accepted substeps taken.
@@ -139,13 +183,7 @@ const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
 /// One Dormand–Prince trial step: the fifth-order solution and its error estimate.
-fn dopri5_trial<T: Real, S: System<T>>(
-    sys: &S,
-    t: T,
-    s: &State<T>,
-    k1: &State<T>,
-    h: T,
-) -> (State<T>, State<T>, State<T>) {
+fn dopri5_trial<T: Real, V: OdeState<T>, S: System<T, V>>(sys: &S, t: T, s: &V, k1: &V, h: T) -> (V, V, V) {
     let c = T::of;
     let k2 = sys.derivative(t + c(C2) * h, &(*s + *k1 * (c(A21) * h)));
     let k3 = sys.derivative(t + c(C3) * h, &(*s + (*k1 * c(A31) + k2 * c(A32)) * h));
@@ -164,14 +202,14 @@ fn dopri5_trial<T: Real, S: System<T>>(
 
 /// Integrates from `t0` over `span` with adaptive Dormand–Prince 5(4), starting with substep `h0`
 /// (clipped to `span`), and lands exactly on `t0 + span`.
-pub fn dopri5_advance<T: Real, S: System<T>>(
+pub fn dopri5_advance<T: Real, V: OdeState<T>, S: System<T, V>>(
     sys: &S,
     t0: T,
-    s0: &State<T>,
+    s0: &V,
     span: T,
     h0: T,
     cfg: &Dopri5Config<T>,
-) -> Result<Dopri5Outcome<T>, StepError> {
+) -> Result<Dopri5Outcome<T, V>, StepError> {
     let c = T::of;
     let t_end = t0 + span;
     let mut t = t0;
@@ -187,16 +225,16 @@ pub fn dopri5_advance<T: Real, S: System<T>>(
         let last = t + h >= t_end;
         let h_try = if last { t_end - t } else { h };
         let (y5, err, k7) = dopri5_trial(sys, t, &s, &k1, h_try);
-        // RMS of the scaled error over the 4 components (Hairer's norm).
-        let (e, y0, y1) = (err.to_array(), s.to_array(), y5.to_array());
+        // RMS of the scaled error over the components (Hairer's norm).
         let mut acc = T::zero();
-        for ((ei, a), b) in e.iter().zip(y0).zip(y1) {
+        for i in 0..V::DIM {
+            let (a, b) = (s.component(i), y5.component(i));
             let sc = cfg.atol + cfg.rtol * a.abs().max(b.abs());
-            let q = *ei / sc;
+            let q = err.component(i) / sc;
             acc = acc + q * q;
         }
-        let en = (acc / c(4.0)).sqrt();
-        if !en.is_finite() || !y5.is_finite() {
+        let en = (acc / T::of(V::DIM as f64)).sqrt();
+        if !en.is_finite() || !y5.all_finite() {
             h = h_try * c(0.25);
             rejected += 1;
             if h < cfg.h_min {

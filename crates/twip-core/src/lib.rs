@@ -50,6 +50,7 @@ pub mod model;
 pub mod params;
 pub mod real;
 pub mod reference;
+pub mod spatial;
 pub mod state;
 pub mod trig;
 pub mod validate;
