@@ -19,6 +19,7 @@ pub mod plant;
 pub mod scenario;
 pub mod signal;
 pub mod simulate;
+pub mod spatial;
 pub mod study;
 pub mod trajectory;
 

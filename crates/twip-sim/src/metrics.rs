@@ -62,6 +62,9 @@ pub struct Summary {
     pub final_position_error: f64,
     /// First time `|theta| < 0.05 rad` \[s\].
     pub time_to_upright: Option<f64>,
+    /// Heading, wheel loads and path errors of a spatial run (absent for the planar model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turning: Option<crate::spatial::TurningSummary>,
 }
 
 /// Online accumulator for [`Summary`].
@@ -149,6 +152,7 @@ impl Metrics {
             overshoot: self.max_past,
             final_position_error: (last.x - self.target).abs(),
             time_to_upright: self.time_to_upright,
+            turning: None,
         }
     }
 }
