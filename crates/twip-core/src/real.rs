@@ -92,3 +92,19 @@ pub fn sign<T: Real>(v: T) -> T {
         T::zero()
     }
 }
+
+/// `angle` wrapped to `(−π, π]` \[rad\] (NaN and infinities give NaN).
+///
+/// ```
+/// use twip_core::real::wrap_angle;
+/// use core::f64::consts::PI;
+/// assert_eq!(wrap_angle(PI), PI);
+/// assert_eq!(wrap_angle(-PI), PI);
+/// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+/// ```
+#[inline]
+#[must_use]
+pub fn wrap_angle<T: Real>(angle: T) -> T {
+    let two_pi = T::PI() + T::PI();
+    angle - two_pi * ((angle - T::PI()) / two_pi).ceil()
+}

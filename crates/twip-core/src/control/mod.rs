@@ -12,9 +12,14 @@
 //! - [`pd_fuzzy`]: PD + Table 1 fuzzy on the tilt, with the same position loop;
 //! - [`feedback_linearization`]: Spong's partial feedback linearization of the tilt;
 //! - [`takagi_sugeno`]: a Takagi–Sugeno fuzzy model with parallel distributed compensation.
+//!
+//! The spatial robot's second channel, the torque difference that turns it:
+//! - [`heading`]: the [`heading::HeadingController`] interface and its laws (computed-torque PD,
+//!   LQR, and the adaptive-robust law on the yaw row).
 
 pub mod cascade;
 pub mod feedback_linearization;
+pub mod heading;
 pub mod literal;
 pub mod lqr;
 pub mod pd_fuzzy;

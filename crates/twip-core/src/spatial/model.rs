@@ -187,7 +187,7 @@ pub struct SpatialLinearization<T> {
 
 /// Linearizes `model` at the upright, at speed `v0` [m/s] and yaw rate `w0` [rad/s]. At
 /// `v0 = w0 = 0` the yaw block `[psi, psi_dot]` decouples from the planar one (which is then
-/// [`crate::linearize`]'s); turning adds `k w0²` to the pitch stiffness, `pi2 w0²` to the pull of
+/// [`crate::linearize()`]'s); turning adds `k w0²` to the pitch stiffness, `pi2 w0²` to the pull of
 /// the tilt on the wheels, and couples the tilt into the yaw row by `-pi2 v0 w0`.
 #[must_use]
 pub fn linearize_spatial<T: Real>(model: &SpatialModel<T>, v0: T, w0: T) -> SpatialLinearization<T> {
