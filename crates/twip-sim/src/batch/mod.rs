@@ -66,7 +66,10 @@ pub fn simulate_pair<C: SimController>(
 /// two together faster on one core than one after the other (what sweeps use).
 pub fn run_scenario_pair(a: &Scenario, b: &Scenario) -> (Result<Run, SimError>, Result<Run, SimError>) {
     match (a.controller.build(), b.controller.build()) {
-        (Ok(Built::Builtin(mut ca)), Ok(Built::Builtin(mut cb))) => {
+        // The lock step is the planar loop's: spatial runs go alone.
+        (Ok(Built::Builtin(mut ca)), Ok(Built::Builtin(mut cb)))
+            if a.spatial.is_none() && b.spatial.is_none() =>
+        {
             simulate_pair((setup_of(a), &mut ca), (setup_of(b), &mut cb))
         }
         // A build error or a custom kind: each alone.

@@ -12,6 +12,7 @@ mod error;
 mod for_kind;
 mod locate;
 pub mod overrides;
+pub mod spatial;
 pub mod spec;
 pub(crate) mod validate;
 
@@ -72,6 +73,8 @@ pub struct Scenario {
     pub controller: ControllerConfig,
     /// Friction, disturbances, actuator, sensors, events.
     pub effects: crate::effects::Effects,
+    /// The spatial robot's settings, with `[plant] model = "spatial"` (`None`: the planar model).
+    pub spatial: Option<crate::spatial::SpatialScenario>,
     /// Seed of every random effect (wind gusts, sensor noise): top-level key `seed`.
     pub seed: u64,
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run

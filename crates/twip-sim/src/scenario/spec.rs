@@ -32,6 +32,10 @@ pub struct ScenarioSpec {
     pub sensors: Option<SensorsSpec>,
     /// `[[event]]` entries.
     pub event: Vec<EventSpec>,
+    /// `[heading]`: the heading reference of a spatial run without a path.
+    pub heading: Option<HeadingSpec>,
+    /// `[path]`: the plane path a spatial run follows.
+    pub path: Option<PathSpec>,
 }
 
 /// `[plant]` (and `[controller.nominal]`): the seven physical parameters.
@@ -57,9 +61,26 @@ pub struct ParamsSpec {
     /// `[controller.nominal]` only: where the values not given come from, `"plant"` (default:
     /// the controller believes the robot of `[plant]`) or `"paper"` (the paper's robot).
     pub from: Option<String>,
+    /// `[plant]` only: `"planar"` (default: one torque, no heading) or `"spatial"` (two wheels,
+    /// two torques, heading and plane position: docs/TURNING.md).
+    pub model: Option<String>,
+    /// `d` \[m\] (spatial model).
+    pub track_width: Option<f64>,
+    /// The body's roll inertia [kg·m²] (spatial model).
+    pub body_roll_inertia: Option<f64>,
+    /// The body's yaw inertia [kg·m²] (spatial model).
+    pub body_yaw_inertia: Option<f64>,
+    /// Both wheels' inertia about a diameter [kg·m²] (spatial model).
+    pub wheel_diametral_inertia: Option<f64>,
 }
 
 impl ParamsSpec {
+    /// The four spatial values in the order of [`twip_core::spatial::SPATIAL_PARAM_NAMES`].
+    #[must_use]
+    pub fn spatial_values(&self) -> [Option<f64>; 4] {
+        [self.track_width, self.body_roll_inertia, self.body_yaw_inertia, self.wheel_diametral_inertia]
+    }
+
     /// The seven values in the order of [`twip_core::params::PARAM_NAMES`], for writing.
     pub fn values_mut(&mut self) -> [&mut Option<f64>; 7] {
         [
@@ -100,6 +121,16 @@ pub struct InitialSpec {
     pub x_dot: Option<f64>,
     /// [rad/s]
     pub theta_dot: Option<f64>,
+    /// The axle midpoint's world `X` \[m\] (spatial model).
+    #[serde(rename = "X")]
+    pub px: Option<f64>,
+    /// The axle midpoint's world `Y` \[m\] (spatial model).
+    #[serde(rename = "Y")]
+    pub py: Option<f64>,
+    /// Heading \[rad\], counter-clockwise from `X` (spatial model).
+    pub psi: Option<f64>,
+    /// Heading rate \[rad/s\] (spatial model).
+    pub psi_dot: Option<f64>,
 }
 
 /// `[simulation]`.
@@ -280,4 +311,59 @@ pub struct EventSpec {
     pub time: f64,
     /// New values of `[plant]` parameters.
     pub plant: ParamsSpec,
+}
+
+/// `[heading]`: what the heading does when no `[path]` steers it (spatial model).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HeadingSpec {
+    /// `"hold"` (default: keep the initial heading), `"turn"` (a minimum-jerk turn by `angle`
+    /// over `duration` from `start`) or `"spin"` (turn at `rate`, reached over `ramp` from `start`).
+    pub kind: Option<String>,
+    /// The turn's angle \[rad\] (`turn`; positive counter-clockwise).
+    pub angle: Option<f64>,
+    /// The spin's rate \[rad/s\] (`spin`).
+    pub rate: Option<f64>,
+    /// When the turn or spin begins \[s\].
+    pub start: Option<f64>,
+    /// How long the turn takes \[s\] (`turn`).
+    pub duration: Option<f64>,
+    /// How long the spin takes to reach its rate \[s\] (`spin`).
+    pub ramp: Option<f64>,
+}
+
+/// `[path]`: a plane path and how the robot follows it (spatial model).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PathSpec {
+    /// `"line"`, `"circle"`, `"figure_eight"`, `"waypoints"` or `"file"`.
+    pub kind: Option<String>,
+    /// Cruise speed along the path \[m/s\].
+    pub speed: Option<f64>,
+    /// Where the path starts (`line`, `circle`, `figure_eight`): `[X, Y]` \[m\].
+    pub start: Option<[f64; 2]>,
+    /// The path's initial direction \[rad\] (`line`, `circle`, `figure_eight`).
+    pub heading: Option<f64>,
+    /// Length \[m\] (`line`).
+    pub length: Option<f64>,
+    /// Radius \[m\] (`circle`, and each lobe of `figure_eight`).
+    pub radius: Option<f64>,
+    /// Number of turns (`circle`) or of figure-eights (`figure_eight`).
+    pub turns: Option<f64>,
+    /// `"ccw"` (default) or `"cw"` (`circle`; the first lobe of `figure_eight`).
+    pub direction: Option<String>,
+    /// The waypoints `[[X, Y], ...]` \[m\] (`waypoints`).
+    pub points: Option<Vec<[f64; 2]>>,
+    /// A CSV file with columns `X,Y` (`file`; relative to the scenario file).
+    pub file: Option<String>,
+    /// Radius of the arcs that round the corners of `waypoints` and `file` paths \[m\].
+    pub corner_radius: Option<f64>,
+    /// Largest acceleration along the path \[m/s²\].
+    pub max_accel: Option<f64>,
+    /// Largest lateral (centripetal) acceleration on curves \[m/s²\].
+    pub max_lateral_accel: Option<f64>,
+    /// Largest yaw rate \[rad/s\].
+    pub max_yaw_rate: Option<f64>,
+    /// The follower's gains (its own keys).
+    pub gains: Option<toml::Table>,
 }

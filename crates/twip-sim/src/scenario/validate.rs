@@ -228,13 +228,34 @@ pub(super) fn validate(
     if spec.plant.from.is_some() {
         return Err(ctx.err("plant.from", "is a key of [controller.nominal] only"));
     }
-    let controller = crate::kinds::validate(
+    let mut controller_table = spec.controller.clone().unwrap_or_default();
+    // `[controller.heading]` is the spatial model's second controller, not the kind's key.
+    let heading_table = match controller_table.remove("heading") {
+        None => None,
+        Some(toml::Value::Table(t)) => Some(t),
+        Some(other) => {
+            return Err(ctx.err(
+                "controller.heading",
+                format!("must be a table `[controller.heading]` with `kind` and its gains (got {other})"),
+            ));
+        }
+    };
+    let nominal_spec = match controller_table.get("nominal") {
+        Some(v) => Some(
+            v.clone().try_into::<ParamsSpec>().map_err(|e| ctx.err("controller.nominal", e.to_string()))?,
+        ),
+        None => None,
+    };
+    let controller =
+        crate::kinds::validate(ctx, ctx.registry, controller_table, actuation, sim.control_period, params)?;
+    let spatial = super::spatial::spatial(
         ctx,
-        ctx.registry,
-        spec.controller.unwrap_or_default(),
-        actuation,
-        sim.control_period,
-        params,
+        &spec,
+        &params,
+        heading_table,
+        &controller,
+        nominal_spec.as_ref(),
+        &effects.events,
     )?;
     let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
@@ -254,6 +275,7 @@ pub(super) fn validate(
         reference,
         controller,
         effects,
+        spatial,
         seed,
         noise_stream: 0,
         notes: ctx.notes.take(),

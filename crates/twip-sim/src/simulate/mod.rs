@@ -160,6 +160,9 @@ pub fn simulate<C: SimController>(
 /// Runs a validated scenario with the controller it names, drawing random effects from the
 /// scenario's seed on stream `sc.noise_stream`.
 pub fn run_scenario(sc: &Scenario, record: bool) -> Result<Run, SimError> {
+    if let Some(spatial) = &sc.spatial {
+        return crate::spatial::run_spatial(sc, spatial, record);
+    }
     match sc.controller.build().map_err(SimError::Config)? {
         Built::Builtin(mut c) => simulate(setup_of(sc), &mut c, record),
         Built::Custom(mut c) => simulate(setup_of(sc), &mut c, record),

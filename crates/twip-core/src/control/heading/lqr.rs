@@ -62,6 +62,20 @@ pub struct HeadingLqrConfig<T> {
 }
 
 impl<T: Real> HeadingLqrConfig<T> {
+    /// [`paper`](Self::paper)'s weights carried over to the robot of `belief`: `r` in proportion
+    /// to the square of the yaw input gain `b = (d/2r)/a` ([`yaw_input_gain`]), so the closed
+    /// loop's poles (which depend on `b² / r`) stay the paper robot's.
+    #[must_use]
+    pub fn for_belief(belief: SpatialParams<T>) -> Self {
+        let base = Self::paper();
+        let gain = |p: &SpatialParams<T>| {
+            let yaw = p.yaw_pi();
+            p.track_width / (T::of(2.0) * p.planar.wheel_radius) / yaw.a()
+        };
+        let ratio = gain(&belief) / gain(&SpatialParams::paper());
+        Self { r: base.r * ratio * ratio, belief, ..base }
+    }
+
     /// `q_ψ = 1`, `q_ψ̇ = 0`, `r = 1000` on the paper's robot (module docs).
     #[must_use]
     pub fn paper() -> Self {

@@ -43,6 +43,13 @@ pub struct HeadingPdConfig<T> {
 }
 
 impl<T: Real> HeadingPdConfig<T> {
+    /// [`paper`](Self::paper)'s settings with `belief`: the computed torque scales itself with the
+    /// belief, so `ω_n` and `ζ` carry over unchanged.
+    #[must_use]
+    pub fn for_belief(belief: SpatialParams<T>) -> Self {
+        Self { belief, ..Self::paper() }
+    }
+
     /// `ω_n = 6 rad/s`, `ζ = 1` on the paper's robot (module docs).
     #[must_use]
     pub fn paper() -> Self {

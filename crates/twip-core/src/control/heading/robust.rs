@@ -75,6 +75,39 @@ pub struct HeadingRobustConfig<T> {
 }
 
 impl<T: Real> HeadingRobustConfig<T> {
+    /// [`paper`](Self::paper)'s settings carried over to the robot of `belief`: the gain `k` in
+    /// proportion to the yaw inertia at rest `a` (the `σ` loop keeps its pole `k/a`), the bound
+    /// `γ, ρ0, ρ_max` in proportion to `‖π‖` (`ρ0` stays 30 % of it); `λ`, `ε` and the leak are
+    /// rates and stay. On the paper's robot this is `paper()` with that belief.
+    ///
+    /// ```
+    /// use twip_core::control::heading::HeadingRobustConfig;
+    /// use twip_core::spatial::SpatialParams;
+    /// let paper = SpatialParams::<f64>::paper();
+    /// let c = HeadingRobustConfig::for_belief(paper);
+    /// assert!((c.k - HeadingRobustConfig::<f64>::paper().k).abs() < 1e-15);
+    /// ```
+    #[must_use]
+    pub fn for_belief(belief: SpatialParams<T>) -> Self {
+        let base = Self::paper();
+        let norm = |p: &SpatialParams<T>| p.yaw_pi().0.iter().fold(T::zero(), |a, &v| a + v * v).sqrt();
+        let paper = SpatialParams::<T>::paper();
+        let inertia = belief.yaw_pi().a() / paper.yaw_pi().a();
+        let size = norm(&belief) / norm(&paper);
+        let b = base.bound;
+        Self {
+            k: base.k * inertia,
+            bound: AdaptiveBound {
+                gamma: b.gamma * size,
+                rho0: b.rho0 * size,
+                rho_max: b.rho_max * size,
+                ..b
+            },
+            belief,
+            ..base
+        }
+    }
+
     /// `λ = 6`, `k = 0.04`, `ε = 0.5`, bound `γ = 0.05, leak = 0.5, ρ0 = 0.03, ρ_max = 0.1` on the
     /// paper's robot (module docs).
     #[must_use]
