@@ -4,7 +4,10 @@
 //! the paper "Balance control of Segway robots using adaptive-robust controller" (eqs 4.3/4.4), its
 //! Slotine–Li regressor, its linearization at the upright, fixed-size integrators, reference
 //! trajectories, the controller interface and its controllers (each a validated `Copy` configuration
-//! and a separate state whose initial value is the reset).
+//! and a separate state whose initial value is the reset). For the robot in the plane:
+//! [`spatial`] (two wheels, two torques, heading), [`control::heading`] (the torque difference
+//! that turns it) and [`path`] (shapes, projection, speed profile and a path follower that gives
+//! both channels their setpoints).
 //!
 //! Every numeric item is generic over [`Real`], implemented for `f32` (a Cortex-M4F has only a
 //! single-precision FPU) and `f64` (the simulator).
@@ -48,6 +51,7 @@ pub mod lanes;
 pub mod linearize;
 pub mod model;
 pub mod params;
+pub mod path;
 pub mod real;
 pub mod reference;
 pub mod spatial;

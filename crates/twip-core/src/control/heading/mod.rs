@@ -22,7 +22,7 @@
 //! [`HeadingLaw`] holds any of them (scenario files name them by [`HeadingKind`]).
 //!
 //! Angles are *unwrapped*: `e = ψ − ψ_d` is not reduced modulo 2π (a difference of 2π is a full
-//! turn to make); the path follower (`crate::path`) keeps its reference on the robot's branch.
+//! turn to make); the path follower ([`crate::path`]) keeps its reference on the robot's branch.
 //!
 //! ```
 //! use twip_core::control::heading::{HeadingController, HeadingPd, HeadingPdConfig, HeadingSetpoint};

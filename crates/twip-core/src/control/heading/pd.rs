@@ -18,7 +18,7 @@
 //! taken without overshoot, 2 % settling in `5.8/ω_n ≈ 1 s`). Why 6 rad/s on the paper's robot
 //! (`J = a = 2.75e-3 kg·m²`, lever `d/2r = 2.67`):
 //! - the path follower's guidance loop closes at `v/Δ ≈ 1.7 rad/s` (0.5 m/s, 0.3 m look-ahead,
-//!   `crate::path`) with a reference filter at 8 rad/s; a heading loop 3.5× faster than the
+//!   [`crate::path`]) with a reference filter at 8 rad/s; a heading loop 3.5× faster than the
 //!   guidance keeps the cascade's time scales apart;
 //! - the torque is small: a 90° step asks at most `J ω_n² π/2 / lever = 0.058 N·m` of `Δτ`
 //!   (±0.029 N·m per wheel, a few percent of what balancing uses), so the difference channel does
