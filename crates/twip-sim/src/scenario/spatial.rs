@@ -2,12 +2,13 @@
 //! `[initial]`'s pose, `[controller.heading]`, `[heading]` and `[path]` (docs/TURNING.md).
 
 use super::error::ScenarioError;
-use super::spec::{HeadingSpec, InitialSpec, ParamsSpec, ScenarioSpec};
+use super::spec::{HeadingSpec, InitialSpec, ParamsSpec, PathSpec, ScenarioSpec};
 use super::validate::Context;
 use crate::effects::Event;
 use crate::kinds::ControllerConfig;
 use crate::spatial::{
-    HEADING_REFERENCE_KINDS, HeadingChoice, HeadingReference, SpatialEvent, SpatialScenario,
+    HEADING_REFERENCE_KINDS, HeadingChoice, HeadingReference, PATH_KINDS, PathScenario, PathShape,
+    SpatialEvent, SpatialScenario,
 };
 use std::path::PathBuf;
 use twip_core::Params;
@@ -96,8 +97,7 @@ pub(super) fn spatial(
     let belief = spatial_params(ctx, "controller.nominal", &nominal_spec, belief_planar, base)?;
     let heading = heading(ctx, heading_table, &belief, open_loop)?;
     let heading_reference = heading_reference(ctx, spec.heading.as_ref())?;
-    let path: Option<crate::spatial::PathScenario> = None;
-    let _ = (path_file as fn(&Context<'_>, &str, &str) -> _, &spec.path);
+    let path = spec.path.as_ref().map(|p| path(ctx, p)).transpose()?;
     if path.is_some() && spec.heading.is_some() {
         return Err(ctx.err("heading", "a [path] steers the heading; give [heading] or [path], not both"));
     }
@@ -360,4 +360,119 @@ fn heading(
     }
     let kind = HEADING_KINDS.iter().find(|k| k.kind == kind).map_or(DEFAULT_HEADING_KIND, |k| k.name);
     Ok(HeadingChoice { kind, law: Some(law) })
+}
+
+/// `[path]`: the shape of its kind (the keys of other kinds are refused) and the follower's
+/// settings (defaults: [`FollowerConfig::paper`]).
+fn path(ctx: &Context<'_>, p: &PathSpec) -> Result<PathScenario, ScenarioError> {
+    use twip_core::path::{FollowerConfig, PathFollower, fields as pf};
+    let Some(kind_given) = p.kind.as_deref() else {
+        return Err(ctx.err("path.kind", format!("is required; allowed: {}", quote(&PATH_KINDS))));
+    };
+    let kind = ctx.choice("path.kind", Some(kind_given), "line", &PATH_KINDS)?;
+    let kind: &'static str = PATH_KINDS.iter().find(|k| **k == kind).copied().unwrap_or("line");
+    let keys: [(&str, bool, &[&str]); 8] = [
+        ("start", p.start.is_some(), &["line", "circle", "figure_eight"]),
+        ("heading", p.heading.is_some(), &["line", "circle", "figure_eight"]),
+        ("length", p.length.is_some(), &["line"]),
+        ("radius", p.radius.is_some(), &["circle", "figure_eight"]),
+        ("turns", p.turns.is_some(), &["circle"]),
+        ("direction", p.direction.is_some(), &["circle"]),
+        ("points", p.points.is_some(), &["waypoints"]),
+        ("file", p.file.is_some(), &["file"]),
+    ];
+    for (key, given, kinds) in keys {
+        if given && !kinds.contains(&kind) {
+            return Err(ctx.err(
+                &format!("path.{key}"),
+                format!("is not a key of path kind `{kind}` (it is one of {})", quote(kinds)),
+            ));
+        }
+    }
+    let start = match p.start {
+        Some([x, y]) => [ctx.finite("path.start", Some(x), 0.0)?, ctx.finite("path.start", Some(y), 0.0)?],
+        None => [0.0, 0.0],
+    };
+    let heading = ctx.ranged("path.heading", p.heading, 0.0, pf::HEADING.range)?;
+    let shape = match kind {
+        "line" => PathShape::Line {
+            start,
+            heading,
+            length: ctx.ranged("path.length", p.length, 10.0, pf::LENGTH.range)?,
+        },
+        "circle" => {
+            let radius = ctx.ranged("path.radius", p.radius, 1.0, pf::RADIUS.range)?;
+            let turns = ctx.ranged("path.turns", p.turns, 1.0, pf::TURNS.range)?;
+            let ccw = ctx.choice("path.direction", p.direction.as_deref(), "ccw", &["ccw", "cw"])? == "ccw";
+            PathShape::circle_from_start(start, heading, radius, turns, ccw)
+        }
+        "figure_eight" => PathShape::FigureEight {
+            center: start,
+            radius: ctx.ranged("path.radius", p.radius, 1.0, pf::RADIUS.range)?,
+            heading,
+        },
+        "waypoints" => {
+            let Some(points) = &p.points else {
+                return Err(
+                    ctx.err("path.points", "is required for path kind `waypoints`: [[X, Y], ...] in metres")
+                );
+            };
+            for (i, q) in points.iter().enumerate() {
+                if !q.iter().all(|v| v.is_finite()) {
+                    return Err(ctx.err("path.points", format!("point {i} = {q:?} is not finite")));
+                }
+            }
+            PathShape::Points(points.clone())
+        }
+        _ => {
+            let Some(file) = &p.file else {
+                return Err(ctx.err("path.file", "is required for path kind `file`: a CSV with columns X,Y"));
+            };
+            PathShape::Points(path_file(ctx, "path.file", file)?)
+        }
+    };
+    let d = FollowerConfig::<f64>::paper();
+    let follower = FollowerConfig {
+        speed: ctx.ranged("path.speed", p.speed, d.speed, pf::SPEED.range)?,
+        max_accel: ctx.ranged("path.max_accel", p.max_accel, d.max_accel, pf::MAX_ACCEL.range)?,
+        max_lateral_accel: ctx.ranged(
+            "path.max_lateral_accel",
+            p.max_lateral_accel,
+            d.max_lateral_accel,
+            pf::MAX_LATERAL_ACCEL.range,
+        )?,
+        max_yaw_rate: ctx.ranged(
+            "path.max_yaw_rate",
+            p.max_yaw_rate,
+            d.max_yaw_rate,
+            pf::MAX_YAW_RATE.range,
+        )?,
+        lookahead: ctx.ranged("path.lookahead", p.lookahead, d.lookahead, pf::LOOKAHEAD.range)?,
+        heading_bandwidth: ctx.ranged(
+            "path.heading_bandwidth",
+            p.heading_bandwidth,
+            d.heading_bandwidth,
+            pf::HEADING_BANDWIDTH.range,
+        )?,
+        window: ctx.ranged("path.window", p.window, d.window, pf::WINDOW.range)?,
+        corner_radius: ctx.ranged(
+            "path.corner_radius",
+            p.corner_radius,
+            d.corner_radius,
+            pf::CORNER_RADIUS.range,
+        )?,
+    };
+    // The shape's own checks (a polyline's points, segments and corners), named by the core.
+    let key = if matches!(shape, PathShape::Points(_)) {
+        if kind == "file" { "path.file" } else { "path.points" }
+    } else {
+        "path"
+    };
+    PathFollower::try_new(follower, shape.path()).map_err(|e| ctx.err(key, format!("{}: {e}", e.field())))?;
+    Ok(PathScenario { kind, shape, follower })
+}
+
+/// `a`, `b` and `c` as the error messages list choices.
+fn quote(items: &[&str]) -> String {
+    crate::kinds::common::quoted(items)
 }

@@ -348,9 +348,9 @@ pub struct PathSpec {
     pub length: Option<f64>,
     /// Radius \[m\] (`circle`, and each lobe of `figure_eight`).
     pub radius: Option<f64>,
-    /// Number of turns (`circle`) or of figure-eights (`figure_eight`).
+    /// Number of turns (`circle`).
     pub turns: Option<f64>,
-    /// `"ccw"` (default) or `"cw"` (`circle`; the first lobe of `figure_eight`).
+    /// `"ccw"` (default) or `"cw"` (`circle`).
     pub direction: Option<String>,
     /// The waypoints `[[X, Y], ...]` \[m\] (`waypoints`).
     pub points: Option<Vec<[f64; 2]>>,
@@ -364,6 +364,10 @@ pub struct PathSpec {
     pub max_lateral_accel: Option<f64>,
     /// Largest yaw rate \[rad/s\].
     pub max_yaw_rate: Option<f64>,
-    /// The follower's gains (its own keys).
-    pub gains: Option<toml::Table>,
+    /// The line-of-sight look-ahead distance \[m\].
+    pub lookahead: Option<f64>,
+    /// The heading reference filter's bandwidth \[rad/s\].
+    pub heading_bandwidth: Option<f64>,
+    /// Half-width of the projection's search window \[m\].
+    pub window: Option<f64>,
 }

@@ -16,7 +16,7 @@ mod stepper;
 mod summary;
 
 pub use heading_reference::{HEADING_REFERENCE_KINDS, HeadingReference};
-pub use path_shape::{PathScenario, PathShape};
+pub use path_shape::{PATH_KINDS, PathScenario, PathShape};
 pub use plant::SpatialPlant;
 pub use summary::{TurningMetrics, TurningSummary, WheelLift};
 
@@ -99,7 +99,7 @@ fn setup_of<'a>(sc: &'a Scenario, spatial: &'a SpatialScenario) -> SpatialSetup<
         motor: planar.motor,
     };
     let steering = match &spatial.path {
-        Some(p) => Steering::Path(p.follower()),
+        Some(p) => Steering::Path(Box::new(p.follower())),
         None => Steering::Reference { position: &sc.reference, heading: spatial.heading_reference },
     };
     SpatialSetup {

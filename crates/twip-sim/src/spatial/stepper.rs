@@ -2,7 +2,6 @@
 //! the wheel torques, the heading controller on their difference) and, with a path, the follower
 //! that gives both their setpoints.
 
-use super::path_shape::PathFollowerStub;
 use super::plant::SpatialPlant;
 use super::summary::TurningMetrics;
 use super::{PATH_COLUMNS, SPATIAL_COLUMNS, SpatialEvent};
@@ -16,6 +15,7 @@ use crate::trajectory::Trajectory;
 use std::collections::VecDeque;
 use twip_core::control::heading::{HeadingController, HeadingLaw};
 use twip_core::integrate::{Dopri5Config, dopri5_advance, euler_step, rk4_step};
+use twip_core::path::PathFollower;
 use twip_core::spatial::{SpatialModel, SpatialState};
 use twip_core::{Integrator, Reference, Telemetry};
 
@@ -24,7 +24,7 @@ pub(crate) enum Steering<'a> {
     /// The planar `[reference]` on the sum channel and `[heading]` on the difference.
     Reference { position: &'a Reference<f64>, heading: super::HeadingReference },
     /// A path follower gives both.
-    Path(PathFollowerStub<'a>),
+    Path(Box<PathFollower<'a, f64>>),
 }
 
 /// Everything a spatial run needs besides its two controllers.
@@ -93,7 +93,7 @@ pub(crate) fn simulate_spatial<C: SimController>(
     let mut row = vec![0.0; width];
     let start = match &setup.steering {
         Steering::Reference { position, .. } => (position.start, position.target),
-        Steering::Path(f) => (setup.initial.x, setup.initial.x + f.path().length()),
+        Steering::Path(f) => (setup.initial.x, setup.initial.x + f.length()),
     };
     let mut metrics = Metrics::new(start.0, start.1);
     let mut turning = TurningMetrics::default();
@@ -136,7 +136,7 @@ pub(crate) fn simulate_spatial<C: SimController>(
         let (sp, hsp, path_row) = match &mut setup.steering {
             Steering::Reference { position, heading } => (position.at(t), heading.at(t, psi0), None),
             Steering::Path(f) => {
-                let out = f.step(cp, &measured);
+                let out = f.follow(cp, &measured);
                 let r = out.reference;
                 (out.setpoint, out.heading, Some([r.pos[0], r.pos[1], out.cross_track, out.heading_error]))
             }
