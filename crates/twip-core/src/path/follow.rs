@@ -61,7 +61,7 @@
 //! # The sum channel's reference
 //!
 //! ```text
-//! s_ref = clamp(s + (x_d − x), 0, L)                    (the robot's projection plus the reference's lead)
+//! s_ref = clamp(s + b + (x_d − x), 0, L)                (the robot's projection plus the reference's lead)
 //! v_d ← min(v_d + a dt, profile(s_ref)),   x_d ← x_d + dt v_d,   ẍ_d = Δv_d / dt
 //! ```
 //! ([`SpeedLimits::profile`]), `x_d` starting at the robot's `x` and `v_d` at its forward speed at
@@ -69,7 +69,9 @@
 //! [`FollowerOutput::finished`] is set. `s_ref` does not move when the robot moves along the path
 //! (`s` and `x` advance together), so the reference advances as if integrated along the path;
 //! the lead form takes out the extra distance the odometer `x` gathers while the robot converges
-//! onto the path, so the robot stops at the path's end rather than short of it.
+//! onto the path, so the robot stops at the path's end rather than short of it. `b` is how far
+//! the robot is past the end along the end's tangent (0 before it): the projection stops at the
+//! end, and without `b` a robot that overshoots the end would drag the reference with it.
 //!
 //! # Cost
 //!
@@ -306,7 +308,16 @@ impl<'a, T: Real> PathFollower<'a, T> {
 
         // Sum channel: the reference's path position, the profile there, the speed over the
         // coming sample.
-        let s_ref = clamp(proj.s + (st.x_ref - s.x), z, self.length);
+        // Past the path's end the projection stays at the end; the robot's own arc length goes
+        // on along the end's tangent, so that a robot that overshoots the end (a balancing
+        // position loop does) does not drag the reference beyond it.
+        let beyond = if proj.s >= self.length {
+            let (sn, cs) = proj.heading.sin_cos();
+            ((s.px - proj.point.pos[0]) * cs + (s.py - proj.point.pos[1]) * sn).max(z)
+        } else {
+            z
+        };
+        let s_ref = clamp(proj.s + beyond + (st.x_ref - s.x), z, self.length);
         let remaining = self.length - s_ref;
         let (x_ref, v_old, finished) = (st.x_ref, st.v_ref, st.finished);
         let mut v = if finished {

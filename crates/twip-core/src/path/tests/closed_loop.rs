@@ -186,3 +186,35 @@ fn a_non_finite_measurement_holds_the_references() {
     assert_eq!(f.follow(1e-3, &s), g.follow(1e-3, &s));
     assert!(a.cross_track == 0.1);
 }
+
+/// A robot whose position loop overshoots (the balancing cascade does: it tracks `x_d` through a
+/// tilt, with some lag and overshoot) passes the path's end; the reference must not follow it
+/// there but stay at the end and pull it back. Here the sum channel is an underdamped position
+/// loop `ẍ = ω² (x_d − x) + 2ζω (ẋ_d − ẋ)`, `ω = 2 rad/s`, `ζ = 0.3` (overshoot ≈ 37 % of each
+/// step), the heading loop as in [`run_unicycle`]. Before the fix the robot stopped 4 cm past the
+/// end, where its own overshoot had dragged the reference.
+#[test]
+fn an_overshooting_robot_is_pulled_back_to_the_end() {
+    let path = Path::Line { start: [0.0, 0.0], heading: 0.0, length: 2.0 };
+    let config = FollowerConfig::paper();
+    let mut f = follower(path, config);
+    let (dt, w, z, wh) = (1e-3, 2.0, 0.3, 6.0);
+    let mut s = at_rest([0.0, 0.0], 0.0);
+    let mut max_x = 0.0f64;
+    for _ in 0..20_000 {
+        let out = f.follow(dt, &s);
+        let (sp, h) = (out.setpoint, out.heading);
+        let acc = w * w * (sp.x - s.x) + 2.0 * z * w * (sp.x_dot - s.x_dot);
+        let yaw = h.psi_ddot + 2.0 * wh * (h.psi_dot - s.psi_dot) + wh * wh * (h.psi - s.psi);
+        s.x_dot += dt * acc;
+        s.x += dt * s.x_dot;
+        s.psi_dot += dt * yaw;
+        s.psi += dt * s.psi_dot;
+        s.px += dt * s.x_dot * s.psi.cos();
+        s.py += dt * s.x_dot * s.psi.sin();
+        max_x = max_x.max(s.px);
+    }
+    std::eprintln!("overshoot past the end {:.3} m; final X {:.5} m", max_x - 2.0, s.px);
+    assert!(max_x > 2.005, "the loop should overshoot the end for this test to mean anything");
+    assert!((s.px - 2.0).abs() < 2e-3, "stopped at X = {}", s.px);
+}
