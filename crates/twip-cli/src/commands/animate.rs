@@ -1,4 +1,5 @@
-//! `twip animate DIR`: the robot from the side as a GIF, from a run directory's `trajectory.csv`.
+//! `twip animate DIR`: the robot from the side as a GIF, from a run directory's `trajectory.csv`
+//! (for a spatial run, with its top view beside the side view).
 
 use crate::BadInput;
 use crate::cli::AnimateArgs;
@@ -7,6 +8,7 @@ use crate::plot::robot::{self, Animation};
 use anyhow::{Context, Result};
 use std::path::Path;
 use twip_sim::Scenario;
+use twip_sim::spatial::WheelLift;
 
 /// A CSV table of numbers: the header's column names and the rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,9 +55,9 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Table, BadInput> {
     Ok(Table { columns, rows })
 }
 
-/// `(r, l)` of the run's robot from `dir/scenario.toml` with the overrides in `dir/summary.json`,
-/// if both load.
-fn geometry(dir: &Path, summary: Option<&serde_json::Value>) -> Option<(f64, f64)> {
+/// `(r, l)` of the run's robot and its track width (if the scenario states one) from
+/// `dir/scenario.toml` with the overrides in `dir/summary.json`, if both load.
+fn geometry(dir: &Path, summary: Option<&serde_json::Value>) -> Option<(f64, f64, Option<f64>)> {
     let path = dir.join("scenario.toml");
     if !path.exists() {
         return None;
@@ -66,7 +68,18 @@ fn geometry(dir: &Path, summary: Option<&serde_json::Value>) -> Option<(f64, f64
         .map(|a| a.iter().filter_map(|v| v.as_str().map(str::to_string)).collect())
         .unwrap_or_default();
     let sc = Scenario::from_file(&path, &overrides).ok()?;
-    Some((sc.params.wheel_radius, sc.params.com_distance))
+    Some((sc.params.wheel_radius, sc.params.com_distance, super::figures::track_width(&sc)))
+}
+
+/// The first wheel lift of a spatial run's `summary.json` (`turning.wheel_lift`), if any.
+fn wheel_lift(summary: Option<&serde_json::Value>) -> Option<WheelLift> {
+    let l = summary?.get("turning")?.get("wheel_lift")?;
+    let wheel = match l.get("wheel")?.as_str()? {
+        "left" => "left",
+        "right" => "right",
+        _ => return None,
+    };
+    Some(WheelLift { t: l.get("t")?.as_f64()?, wheel })
 }
 
 /// `twip animate`.
@@ -95,7 +108,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
     }
     let summary: Option<serde_json::Value> =
         std::fs::read_to_string(a.dir.join("summary.json")).ok().and_then(|s| serde_json::from_str(&s).ok());
-    let (r0, l0) = geometry(&a.dir, summary.as_ref()).unwrap_or((0.03, 0.15));
+    let (r0, l0, track_width) = geometry(&a.dir, summary.as_ref()).unwrap_or((0.03, 0.15, None));
     let positive = |v: f64, flag: &str| {
         if v > 0.0 && v.is_finite() {
             Ok(v)
@@ -135,6 +148,9 @@ pub fn run(a: AnimateArgs) -> Result<()> {
     }
     anim.speed = a.speed;
     anim.fps = a.fps;
+    // A spatial run: its top view beside the side view.
+    anim.top = super::figures::top_track(|c| table.column(c), track_width, wheel_lift(summary.as_ref()));
+    anim.size = super::figures::animation_size(anim.top.is_some());
     let out = a.out.unwrap_or_else(|| a.dir.join("robot.gif"));
     let bytes = robot::gif(&anim)?;
     write_file(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;

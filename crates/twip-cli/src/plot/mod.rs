@@ -13,7 +13,9 @@
 //! - [`overlay`]: several runs in the response layout, one fixed style per controller kind, the
 //!   axes set by the runs that did not fall;
 //! - [`heatmap()`]: a continuous or categorical grid over two axes, with contour and guide lines;
-//! - [`histogram`] and [`ecdf`]: distributions of a sample (Monte Carlo sweeps).
+//! - [`histogram`] and [`ecdf`]: distributions of a sample (Monte Carlo sweeps);
+//! - [`top_view()`] and [`turning()`]: a spatial run seen from above at one scale on both axes,
+//!   and its path errors, heading, wheel torques and normal forces over time.
 
 mod draw;
 mod font;
@@ -26,8 +28,10 @@ mod stack;
 mod stats;
 mod svg;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 mod text;
+mod top_view;
+mod turning;
 
 use crate::output::write_atomic;
 use anyhow::{Context, Result, anyhow, bail};
@@ -37,6 +41,8 @@ use std::path::{Path, PathBuf};
 pub use heatmap::{Heatmap, OUTCOME, Scale, heatmap};
 pub use stack::{OverlayRun, internals, overlay, response};
 pub use stats::{Distribution, ecdf, histogram};
+pub use top_view::{Track, top_view};
+pub use turning::turning;
 
 /// What a time-series figure says about its run.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -95,6 +101,7 @@ enum Kind {
     Stack(stack::Stack),
     Heatmap(Box<heatmap::Heatmap>),
     Distribution(stats::Plot),
+    TopView(Box<top_view::TopView>),
 }
 
 impl Figure {
@@ -185,6 +192,7 @@ impl Figure {
             Kind::Stack(s) => s.draw(root),
             Kind::Heatmap(h) => h.draw(root),
             Kind::Distribution(p) => p.draw(root),
+            Kind::TopView(v) => v.draw(root),
         }
     }
 }

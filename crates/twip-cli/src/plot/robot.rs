@@ -1,10 +1,12 @@
 //! The robot from the side, as an animated GIF: a window that follows the robot (wheel with a
 //! spoke, body rod, the track with metre marks, the reference and the target) above an overview
-//! strip of the whole track.
+//! strip of the whole track; for a spatial run, the top view beside it (`top_view::Panel`).
 
 use super::draw::{PALETTE, font, line, nice_step};
 use super::font as embedded;
 use super::gif::{GifWriter, Palette, threads};
+pub use super::top_view::Track;
+use super::top_view::{Panel, START};
 use anyhow::{Result, anyhow, bail};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -35,8 +37,11 @@ pub struct Animation {
     pub fps: u32,
     /// At most this many frames (longer runs are sampled more coarsely, still in real time).
     pub max_frames: usize,
-    /// Frame size \[px\].
+    /// Frame size \[px\]; with a [`Animation::top`] panel, the side view is `width − height`
+    /// pixels wide and the top view a square of the frame's height to its right.
     pub size: (u32, u32),
+    /// A spatial run's top view, drawn beside the side view (`None`: the side view alone).
+    pub top: Option<Track>,
 }
 
 impl Animation {
@@ -56,6 +61,7 @@ impl Animation {
             fps: 25,
             max_frames: 600,
             size: (800, 450),
+            top: None,
         }
     }
 }
@@ -78,7 +84,7 @@ pub(super) fn schedule(t0: f64, t1: f64, speed: f64, fps: u32, max_frames: usize
 }
 
 /// Linear interpolation of `v` over `t` at time `at` (clamped to the ends).
-fn interp(t: &[f64], v: &[f64], at: f64) -> f64 {
+pub(super) fn interp(t: &[f64], v: &[f64], at: f64) -> f64 {
     let n = t.len().min(v.len());
     if n == 0 {
         return 0.0;
@@ -130,6 +136,13 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
         bail!("the frame rate must be between 1 and 50 (got {})", a.fps);
     }
     let (w, h) = a.size;
+    // With a top view, the side view keeps the frame's left part: `w` is its width from here on.
+    let full_w = w;
+    if a.top.is_some() && w < h + 320 {
+        bail!("a frame with a top view must be at least 320 px wider than high (got {w} × {h})");
+    }
+    let top = a.top.as_ref().map(|tr| Panel::new(tr, &a.t[..n], (h, h)));
+    let w = if top.is_some() { w - h } else { w };
     let (t0, t1) = (a.t[0], a.t[n - 1]);
     let (times, delays) = schedule(t0, t1, a.speed, a.fps, a.max_frames.max(2));
 
@@ -167,16 +180,22 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
     let main_step = nice_step(view_w, 6.0);
     let minor = main_step / 5.0;
 
-    let colors: Vec<(u8, u8, u8)> = [BODY, REF, TARGET, WHEEL, WHEEL_FILL, GROUND, STRIP, BLACK]
+    let mut colors: Vec<(u8, u8, u8)> = [BODY, REF, TARGET, WHEEL, WHEEL_FILL, GROUND, STRIP, BLACK]
         .iter()
         .map(|c| (c.0, c.1, c.2))
         .collect();
-    let mut out = GifWriter::new(w, h, Palette::new(&colors))?;
+    if top.is_some() {
+        colors.push((START.0, START.1, START.2));
+    }
+    let mut out = GifWriter::new(full_w, h, Palette::new(&colors))?;
     let err = |e: DrawingAreaErrorKind<_>| anyhow!("drawing an animation frame: {e}");
     let caption = {
         let mut c = format!("r = {} m, body 2l = {} m", shown(r), shown(2.0 * l));
         if wheel_zoom > 1.01 {
             c.push_str(&format!("; wheel drawn {wheel_zoom:.1}× larger for visibility"));
+        }
+        if top.is_some() {
+            c.push_str("; x: arc length");
         }
         c
     };
@@ -187,7 +206,7 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
         // White background by memset: much faster than a filled rectangle, in debug builds too.
         rgb.fill(255);
         {
-            let root = super::text::Bitmap::new(rgb, (w, h)).into_drawing_area();
+            let root = super::text::Bitmap::new(rgb, (full_w, h)).into_drawing_area();
             let cam = x; // the window follows the robot
             let px = |xx: f64| (w as f64 / 2.0 + (xx - cam) * scale).round() as i32;
             let py = |yy: f64| yy.round() as i32;
@@ -346,12 +365,22 @@ pub fn gif(a: &Animation) -> Result<Vec<u8>> {
             root.draw(&Text::new("m", (w as i32 - 30, y + 7), font(12).color(&GROUND))).map_err(err)?;
             root.present().map_err(err)?;
         }
+        if let Some(panel) = &top {
+            // Clear what the side view drew past its edge, then draw the top view there.
+            let side = w as usize * 3;
+            for row in rgb.chunks_exact_mut(full_w as usize * 3) {
+                row[side..].fill(255);
+            }
+            let root = super::text::Bitmap::new(rgb, (full_w, h)).into_drawing_area();
+            panel.draw(&root.clone().shrink((w, 0), (h, h)), tk).map_err(err)?;
+            root.present().map_err(err)?;
+        }
         Ok(())
     };
     // Frames are drawn in batches on all cores, then diffed and compressed in order.
     let threads = threads();
     let batch = 16 * threads;
-    let size = w as usize * h as usize * 3;
+    let size = full_w as usize * h as usize * 3;
     for (b, chunk) in times.chunks(batch).enumerate() {
         let per = chunk.len().div_ceil(threads);
         let mut drawn: Vec<Result<Vec<Vec<u8>>>> = Vec::new();

@@ -6,6 +6,7 @@ use anyhow::{Result, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use twip_sim::kinds::display_number;
+use twip_sim::spatial::{PATH_COLUMNS, SPATIAL_COLUMNS};
 use twip_sim::trajectory::Trajectory;
 
 /// Figure width \[px\].
@@ -57,7 +58,14 @@ pub(super) struct Stack {
     xlabel: String,
     t: (f64, f64),
     panels: Vec<Panel>,
+    /// Time intervals shaded in every panel (a spatial run's wheel lifting).
+    spans: Vec<(f64, f64)>,
+    /// Instants marked by a vertical line in every panel (the first wheel lift).
+    marks: Vec<f64>,
 }
+
+/// The shading and line of [`Stack::spans`] and [`Stack::marks`] (a wheel lifting).
+const MARK: RGBColor = super::turning::LIFT;
 
 /// Pixel width of a panel's plotting area (for decimation).
 fn plot_width() -> usize {
@@ -77,20 +85,33 @@ impl Panel {
     }
 }
 
-struct PanelBuilder {
+/// One panel being assembled: its series, caption and notes.
+pub(super) struct PanelBuilder {
     ylabel: String,
-    caption: Option<String>,
+    /// What the panel shows, in words (the key's caption).
+    pub(super) caption: Option<String>,
     series: Vec<Series>,
     t: (f64, f64),
-    notes: Vec<String>,
+    /// Lines of text under the legend.
+    pub(super) notes: Vec<String>,
 }
 
 impl PanelBuilder {
-    fn new(ylabel: impl Into<String>, t: (f64, f64)) -> Self {
+    /// An empty panel with this axis label over the time range `t`.
+    pub(super) fn new(ylabel: impl Into<String>, t: (f64, f64)) -> Self {
         Self { ylabel: ylabel.into(), caption: None, series: Vec::new(), t, notes: Vec::new() }
     }
 
-    fn add(&mut self, label: Option<&str>, t: &[f64], y: &[f64], color: RGBColor, width: u32, dash: Dash) {
+    /// Adds the series `(t, y)` (a legend entry when `label` is given).
+    pub(super) fn add(
+        &mut self,
+        label: Option<&str>,
+        t: &[f64],
+        y: &[f64],
+        color: RGBColor,
+        width: u32,
+        dash: Dash,
+    ) {
         self.series.push(Series {
             label: label.map(str::to_string),
             segments: draw::decimate(t, y, self.t.0, self.t.1, plot_width()),
@@ -103,9 +124,15 @@ impl PanelBuilder {
         });
     }
 
-    fn hline(&mut self, label: &str, y: f64, color: RGBColor, dash: Dash) {
+    /// A horizontal line at `y` across the panel, with a legend entry.
+    pub(super) fn hline(&mut self, label: &str, y: f64, color: RGBColor, dash: Dash) {
+        self.hline_width(label, y, color, 1, dash);
+    }
+
+    /// [`Self::hline`] `width` pixels wide.
+    pub(super) fn hline_width(&mut self, label: &str, y: f64, color: RGBColor, width: u32, dash: Dash) {
         if y.is_finite() {
-            self.add(Some(label), &[self.t.0, self.t.1], &[y, y], color, 1, dash);
+            self.add(Some(label), &[self.t.0, self.t.1], &[y, y], color, width, dash);
         }
     }
 
@@ -119,7 +146,8 @@ impl PanelBuilder {
             .collect()
     }
 
-    fn build(mut self) -> Panel {
+    /// The finished panel: its range, simplified series and key.
+    pub(super) fn build(mut self) -> Panel {
         let range = draw::padded_range(&self.values(true));
         let sx = plot_width() as f64 / (self.t.1 - self.t.0).max(1e-300);
         let sy = PANEL_H as f64 / (range.1 - range.0).max(1e-300);
@@ -150,7 +178,8 @@ impl PanelBuilder {
     }
 }
 
-fn time_range(t: &[f64]) -> Result<(f64, f64)> {
+/// The time axis of a run: its first and last sample (one second when they coincide).
+pub(super) fn time_range(t: &[f64]) -> Result<(f64, f64)> {
     let (t0, t1) = match (t.first(), t.last()) {
         (Some(&a), Some(&b)) if a.is_finite() && b.is_finite() => (a, b),
         _ => bail!("the trajectory has no rows to plot"),
@@ -158,7 +187,8 @@ fn time_range(t: &[f64]) -> Result<(f64, f64)> {
     Ok(if t1 > t0 { (t0, t1) } else { (t0, t0 + 1.0) })
 }
 
-fn col(tr: &Trajectory, name: &str) -> Result<Vec<f64>> {
+/// The named column, or an error naming it.
+pub(super) fn col(tr: &Trajectory, name: &str) -> Result<Vec<f64>> {
     tr.column(name).ok_or_else(|| anyhow::anyhow!("the trajectory has no column `{name}`"))
 }
 
@@ -172,6 +202,18 @@ fn difference(a: &[f64], b: &[f64]) -> Vec<f64> {
 }
 
 fn figure(meta: &Meta, t: (f64, f64), panels: Vec<Panel>) -> Figure {
+    marked(meta, t, panels, Vec::new(), Vec::new())
+}
+
+/// A stacked figure whose panels all shade the time intervals `spans` and mark the instants
+/// `marks` with a vertical line.
+pub(super) fn marked(
+    meta: &Meta,
+    t: (f64, f64),
+    panels: Vec<Panel>,
+    spans: Vec<(f64, f64)>,
+    marks: Vec<f64>,
+) -> Figure {
     let header = draw::header_height(WIDTH, &meta.title, &meta.subtitle);
     let height = header + panels.iter().map(Panel::height).sum::<u32>() + (X_AREA_LAST - X_AREA) + 12;
     Figure {
@@ -183,6 +225,8 @@ fn figure(meta: &Meta, t: (f64, f64), panels: Vec<Panel>) -> Figure {
             xlabel: "time t [s]".into(),
             t,
             panels,
+            spans,
+            marks,
         }),
     }
 }
@@ -353,16 +397,24 @@ pub fn overlay(runs: &[OverlayRun<'_>], meta: &Meta) -> Result<Figure> {
     Ok(figure(meta, t_all, panels))
 }
 
-/// The controller's internal signals: every column beyond the fixed ones (and θ_ref), grouped
-/// by [`signals::GROUPS`] into panels of one unit each (`w1..w4` together, `e_n, de_n, u_n`
-/// together, `V_dot` with its bound, ...), in the order the columns appear. The title is the
+/// The controller's internal signals: every column beyond the fixed ones (and θ_ref; for a
+/// spatial run also beyond its pose, wheel and path columns, which [`super::turning()`] shows),
+/// grouped by [`signals::GROUPS`] into panels of one unit each (`w1..w4` together, `e_n, de_n,
+/// u_n` together, `V_dot` with its bound, ...), in the order the columns appear. The title is the
 /// run's; "controller internals" leads the subtitle. `None` when there is nothing beyond the
 /// fixed columns.
 pub fn internals(tr: &Trajectory, meta: &Meta) -> Result<Option<Figure>> {
     let t = col(tr, "t")?;
     let tr_ = time_range(&t)?;
     let columns = tr.columns();
-    let extra: Vec<&str> = columns.iter().map(String::as_str).filter(|c| !BASE_COLUMNS.contains(c)).collect();
+    // A spatial run's pose, wheel and path columns are the top view's and the turning figure's.
+    let spatial = super::turning::is_spatial(tr);
+    let extra: Vec<&str> = columns
+        .iter()
+        .map(String::as_str)
+        .filter(|c| !BASE_COLUMNS.contains(c))
+        .filter(|c| !spatial || !(SPATIAL_COLUMNS.contains(c) || PATH_COLUMNS.contains(c)))
+        .collect();
     if extra.is_empty() {
         return Ok(None);
     }
@@ -469,6 +521,19 @@ impl Stack {
                 mesh.x_label_formatter(&blank);
             }
             mesh.draw()?;
+            for &(a, b) in &self.spans {
+                let (a, b) = (a.max(t0), b.min(t1));
+                if b > a {
+                    chart.draw_series(std::iter::once(Rectangle::new(
+                        [(a, y0), (b, y1)],
+                        MARK.mix(0.12).filled(),
+                    )))?;
+                }
+            }
+            for &m in self.marks.iter().filter(|m| (t0..=t1).contains(*m)) {
+                let style = line(MARK, 1);
+                chart.draw_series(DashedLineSeries::new([(m, y0), (m, y1)], 6, 4, style))?;
+            }
             for s in &panel.series {
                 let style = line(s.color, s.width);
                 for seg in &s.segments {

@@ -4,6 +4,7 @@
 use super::*;
 use twip_sim::trajectory::Trajectory;
 
+pub(crate) mod spatial;
 mod truth;
 
 /// A synthetic run with every fixed column and a few internals.

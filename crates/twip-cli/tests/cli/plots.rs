@@ -260,6 +260,75 @@ fn animate_a_hand_written_csv_without_summary() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A spatial run directory written by hand: once round a circle of radius 1 m following a
+/// circular path, the left wheel lifting at 2.5 s, with its summary (no scenario file).
+fn spatial_run(dir: &Path) -> PathBuf {
+    use twip_sim::spatial::{PATH_COLUMNS, SPATIAL_COLUMNS};
+    let run = dir.join("spatial");
+    std::fs::create_dir_all(&run).unwrap();
+    let base = ["t", "x", "theta", "x_dot", "theta_dot", "tau", "x_ref", "theta_ref"];
+    let cols: Vec<&str> = base.iter().chain(&SPATIAL_COLUMNS).chain(&PATH_COLUMNS).copied().collect();
+    let mut csv = cols.join(",") + "\n";
+    let w = std::f64::consts::TAU / 8.0;
+    for k in 0..=400 {
+        let t = k as f64 * 0.02;
+        let (a, r) = (w * t, 1.0 + 0.03 * (3.0 * w * t).sin());
+        let n_left = if (2.5..2.9).contains(&t) { -0.5 } else { 4.0 };
+        let row = [
+            t,
+            a,
+            0.01,
+            w,
+            0.0,
+            0.1,
+            a,
+            0.0, // planar
+            r * a.sin(),
+            1.0 - r * a.cos(),
+            a,
+            w,
+            0.04,
+            0.06,
+            a,
+            w,
+            n_left,
+            10.0 - n_left, // spatial
+            a.sin(),
+            1.0 - a.cos(),
+            1.0 - r,
+            0.01, // path
+        ];
+        csv += &(row.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(",") + "\n");
+    }
+    std::fs::write(run.join("trajectory.csv"), csv).unwrap();
+    let summary = serde_json::json!({"name": "circle", "controller": "lqr", "fell": false, "turning": {
+        "min_normal_force": -0.5, "wheel_lift": {"t": 2.5, "wheel": "left"}, "max_abs_psi_dot": w,
+        "final_psi": 6.1, "rms_cross_track": 0.021, "max_abs_cross_track": 0.03, "rms_heading_error": 0.01}});
+    std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
+    run
+}
+
+#[test]
+fn animate_and_report_a_spatial_run_directory() {
+    let dir = scratch("spatial");
+    let run = spatial_run(&dir);
+    let o = twip(&dir, &["animate", "spatial", "--fps", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The side view and a square top view beside it.
+    let (w, h, n, cs) = gif_frames(&run.join("robot.gif"));
+    assert_eq!((w, h), (1120, 450));
+    assert!((2..=41).contains(&n), "{n} frames");
+    assert!((995..=1005).contains(&cs), "{cs} cs");
+    let size = std::fs::metadata(run.join("robot.gif")).unwrap().len();
+    assert!(size < 2_000_000, "{size} bytes");
+    let o = twip(&dir, &["report", "spatial"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(run.join("report.html")).unwrap();
+    assert!(html.contains("<h2>Turning</h2>") && html.contains(">left wheel at t = 2.5 s<"), "turning table");
+    assert!(html.contains("<a href=\"#turning\">Turning</a>"), "in the navigation");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn report_of_a_run_directory_is_self_contained() {
     let dir = scratch("report");

@@ -13,6 +13,7 @@ use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+mod turning;
 mod words;
 use words::{cell, key_title, unit};
 pub use words::{escape, label, number};
@@ -72,8 +73,8 @@ fn read_json(path: &Path) -> Option<Result<Value, String>> {
     Some(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display())))
 }
 
-/// The files of `dir` with extension `ext`: the response figure first, then the internals, then
-/// the rest by name.
+/// The files of `dir` with extension `ext`: the response figure first, then the internals, a
+/// spatial run's top view and turning figure, then the rest by name.
 fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .map(|rd| {
@@ -86,7 +87,9 @@ fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let rank = |p: &PathBuf| match p.file_stem().and_then(|s| s.to_str()) {
         Some("response") => 0,
         Some("internals") => 1,
-        _ => 2,
+        Some("top_view") => 2,
+        Some("turning") => 3,
+        _ => 4,
     };
     v.sort_by(|a, b| rank(a).cmp(&rank(b)).then_with(|| a.cmp(b)));
     v
@@ -177,6 +180,8 @@ fn metrics_table(html: &mut String, summary: &Value) {
     let mut rows = Vec::new();
     flatten("", summary, &mut rows);
     rows.retain(|(k, _)| !PROVENANCE.contains(&k.as_str()));
+    // A spatial run's turning metrics have a table of their own.
+    rows.retain(|(k, _)| !k.strip_prefix(turning::KEY).is_some_and(|r| r.starts_with('.')));
     let rank = |k: &str| METRIC_ORDER.iter().position(|m| *m == k).unwrap_or(METRIC_ORDER.len());
     rows.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)).then_with(|| a.0.cmp(&b.0)));
     // An open-loop run has no position target: no settling, overshoot or position error.
@@ -379,6 +384,11 @@ fn render_as(dir: &Path, out: &Path, shown: &Path) -> Result<String> {
             );
             metrics_table(&mut body, s);
             body.push_str("</section>\n");
+            let mut table = String::new();
+            if turning::table(&mut table, s) {
+                nav.push(("turning", "Turning"));
+                let _ = writeln!(body, "<section id=\"turning\"><h2>Turning</h2>\n{table}</section>");
+            }
         }
         Some(Err(e)) => {
             let _ = writeln!(body, "<p class=\"note\">summary.json could not be read: {}</p>", escape(e));
