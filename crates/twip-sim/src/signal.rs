@@ -24,6 +24,8 @@ pub enum TorqueSignal {
         /// Torque samples [N·m].
         tau: Vec<f64>,
     },
+    /// The sum of two signals (the two wheels' torques of a spatial open-loop run).
+    Sum(Box<[TorqueSignal; 2]>),
 }
 
 impl TorqueSignal {
@@ -41,6 +43,7 @@ impl TorqueSignal {
             Self::Constant { value } => *value,
             Self::Sine { amplitude, omega, phase } => amplitude * (omega * t + phase).sin(),
             Self::Table { t: ts, tau } => interpolate(ts, tau, t),
+            Self::Sum(pair) => pair[0].at(t) + pair[1].at(t),
         }
     }
 }
@@ -59,6 +62,41 @@ fn interpolate(ts: &[f64], ys: &[f64], t: f64) -> f64 {
     let i = ts.partition_point(|&x| x <= t);
     let (xa, xb, ya, yb) = (ts[i - 1], ts[i], ys[i - 1], ys[i]);
     ya + (yb - ya) * (t - xa) / (xb - xa)
+}
+
+/// Parses the two wheel torques from CSV text with columns `t,tau_left,tau_right` (a header line
+/// is optional), as two tables on the same times; the same checks as [`parse_torque_csv`].
+pub fn parse_wheel_torques_csv(text: &str) -> Result<[TorqueSignal; 2], String> {
+    let (mut t, mut left, mut right) = (Vec::new(), Vec::new(), Vec::new());
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let [a, b, c] = cells.as_slice() else {
+            return Err(format!("line {}: expected three columns `t,tau_left,tau_right`", n + 1));
+        };
+        let (Ok(ta), Ok(l), Ok(r)) = (a.parse::<f64>(), b.parse::<f64>(), c.parse::<f64>()) else {
+            if t.is_empty() && n == 0 {
+                continue; // header
+            }
+            return Err(format!("line {}: `{line}` is not three numbers", n + 1));
+        };
+        if !(ta.is_finite() && l.is_finite() && r.is_finite()) {
+            return Err(format!("line {}: values must be finite", n + 1));
+        }
+        if t.last().is_some_and(|&last| ta <= last) {
+            return Err(format!("line {}: times must be strictly increasing", n + 1));
+        }
+        t.push(ta);
+        left.push(l);
+        right.push(r);
+    }
+    if t.is_empty() {
+        return Err("no data rows".into());
+    }
+    Ok([TorqueSignal::Table { t: t.clone(), tau: left }, TorqueSignal::Table { t, tau: right }])
 }
 
 /// Parses a torque table from CSV text with columns `t,tau` (a header line is optional).

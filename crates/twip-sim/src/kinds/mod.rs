@@ -359,6 +359,15 @@ impl ControllerConfig {
             _ => None,
         }
     }
+
+    /// The open-loop wheel torques `[left, right]`, if this is open loop and they were given.
+    #[must_use]
+    pub fn open_loop_wheels(&self) -> Option<&[crate::signal::TorqueSignal; 2]> {
+        match self {
+            Self::OpenLoop(s) => s.wheels.as_ref(),
+            _ => None,
+        }
+    }
 }
 
 impl Telemetry<f64> for AnyController {

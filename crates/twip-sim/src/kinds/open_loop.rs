@@ -4,17 +4,31 @@ use super::SimController;
 use super::common::key;
 use super::{ControllerConfig, KeyDoc, Kind, KindCx, KindEntry};
 use crate::scenario::ScenarioError;
-use crate::signal::{TorqueSignal, parse_torque_csv};
+use crate::signal::{TorqueSignal, parse_torque_csv, parse_wheel_torques_csv};
 use serde::Deserialize;
 use std::path::PathBuf;
 use twip_core::{ParamError, Params, Setpoint, State, Telemetry};
 
-const KEYS: [KeyDoc; 1] = [key(
-    "torque",
-    "{ kind = \"constant\", value = 0 }",
-    "the torque [N·m]: { kind = \"constant\", value }, { kind = \"sine\", amplitude, omega, phase } or { kind = \"file\", path } (CSV t,tau, relative to the scenario)",
-    false,
-)];
+const KEYS: [KeyDoc; 3] = [
+    key(
+        "torque",
+        "{ kind = \"constant\", value = 0 }",
+        "the torque [N·m]: { kind = \"constant\", value }, { kind = \"sine\", amplitude, omega, phase } or { kind = \"file\", path } (CSV t,tau, relative to the scenario); with the spatial model split equally between the wheels",
+        false,
+    ),
+    key(
+        "torque_left",
+        "(none)",
+        "spatial model: the left wheel's torque [N·m], the same shapes as torque, or { kind = \"file\", path } with CSV t,tau_left,tau_right (then torque_right is the file's third column and is not given)",
+        false,
+    ),
+    key(
+        "torque_right",
+        "(none)",
+        "spatial model: the right wheel's torque [N·m], the same shapes as torque",
+        false,
+    ),
+];
 
 /// Open loop.
 pub(super) static ENTRY: KindEntry = KindEntry {
@@ -32,6 +46,10 @@ pub(super) static ENTRY: KindEntry = KindEntry {
 pub struct OpenLoopSpec {
     /// The torque signal.
     pub torque: Option<TorqueSpec>,
+    /// The left wheel's torque (spatial model).
+    pub torque_left: Option<TorqueSpec>,
+    /// The right wheel's torque (spatial model).
+    pub torque_right: Option<TorqueSpec>,
 }
 
 /// An open-loop torque signal.
@@ -64,18 +82,65 @@ pub enum TorqueSpec {
 /// The validated settings of `"open_loop"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OpenLoopSettings {
-    /// The torque as a function of time.
+    /// The torque as a function of time (with `wheels`: their sum).
     pub signal: TorqueSignal,
+    /// The left and right wheels' torques, when given (spatial model only).
+    pub wheels: Option<[TorqueSignal; 2]>,
 }
 
 fn validate(cx: &KindCx<'_, '_>, table: toml::Table) -> Result<ControllerConfig, ScenarioError> {
     let spec: OpenLoopSpec = cx.spec(table)?;
-    Ok(ControllerConfig::OpenLoop(OpenLoopSettings { signal: torque(cx, spec.torque)? }))
+    let ctx = cx.ctx;
+    let wheels = match (spec.torque_left, spec.torque_right) {
+        (None, None) => None,
+        (Some(TorqueSpec::File { path }), right) => {
+            if right.is_some() {
+                return Err(ctx.err(
+                    "controller.torque_right",
+                    "is the third column of torque_left's file (t,tau_left,tau_right); give one or the other",
+                ));
+            }
+            let p = resolve(cx, &path);
+            let key = "controller.torque_left.path";
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| ctx.err(key, format!("cannot read `{}`: {e}", p.display())))?;
+            Some(
+                parse_wheel_torques_csv(&text)
+                    .map_err(|e| ctx.err(key, format!("`{}`: {e}", p.display())))?,
+            )
+        }
+        (left, right) => {
+            Some([torque(cx, "controller.torque_left", left)?, torque(cx, "controller.torque_right", right)?])
+        }
+    };
+    if wheels.is_some() && spec.torque.is_some() {
+        return Err(ctx.err(
+            "controller.torque",
+            "give torque (both wheels together) or torque_left/torque_right, not both",
+        ));
+    }
+    let signal = match &wheels {
+        Some([l, r]) => TorqueSignal::Sum(Box::new([l.clone(), r.clone()])),
+        None => torque(cx, "controller.torque", spec.torque)?,
+    };
+    Ok(ControllerConfig::OpenLoop(OpenLoopSettings { signal, wheels }))
 }
 
-fn torque(cx: &KindCx<'_, '_>, spec: Option<TorqueSpec>) -> Result<TorqueSignal, ScenarioError> {
+/// A path in the scenario, relative to its directory.
+fn resolve(cx: &KindCx<'_, '_>, path: &str) -> PathBuf {
+    match &cx.ctx.dir {
+        Some(d) => d.join(path),
+        None => PathBuf::from(path),
+    }
+}
+
+fn torque(
+    cx: &KindCx<'_, '_>,
+    section: &str,
+    spec: Option<TorqueSpec>,
+) -> Result<TorqueSignal, ScenarioError> {
     let ctx = cx.ctx;
-    let key = |f: &str| format!("controller.torque.{f}");
+    let key = |f: &str| format!("{section}.{f}");
     Ok(match spec {
         None => TorqueSignal::Constant { value: 0.0 },
         Some(TorqueSpec::Constant { value }) => {
@@ -87,10 +152,7 @@ fn torque(cx: &KindCx<'_, '_>, spec: Option<TorqueSpec>) -> Result<TorqueSignal,
             phase: ctx.finite(&key("phase"), Some(phase), 0.0)?,
         },
         Some(TorqueSpec::File { path }) => {
-            let p = match &ctx.dir {
-                Some(d) => d.join(&path),
-                None => PathBuf::from(&path),
-            };
+            let p = resolve(cx, &path);
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| ctx.err(&key("path"), format!("cannot read `{}`: {e}", p.display())))?;
             parse_torque_csv(&text).map_err(|e| ctx.err(&key("path"), format!("`{}`: {e}", p.display())))?

@@ -68,6 +68,12 @@ pub(super) fn spatial(
     let (belief, open_loop) = (controller.nominal(), controller.open_loop_signal().is_some());
     let model = ctx.choice("plant.model", spec.plant.model.as_deref(), "planar", &PLANT_MODELS)?;
     if model == "planar" {
+        if controller.open_loop_wheels().is_some() {
+            return Err(ctx.err(
+                "controller.torque_left",
+                "needs the spatial model: add `model = \"spatial\"` to [plant] (a planar robot has one torque)",
+            ));
+        }
         reject_spatial_keys(ctx, spec, heading_table.is_some(), nominal)?;
         return Ok(None);
     }

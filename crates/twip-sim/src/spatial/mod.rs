@@ -108,6 +108,7 @@ fn setup_of<'a>(sc: &'a Scenario, spatial: &'a SpatialScenario) -> SpatialSetup<
         config: sc.sim,
         steering,
         open_loop: sc.controller.open_loop_signal(),
+        open_loop_wheels: sc.controller.open_loop_wheels(),
         actuator: sc.effects.actuator,
         sensors: SensorState::new(
             sc.effects.sensors,

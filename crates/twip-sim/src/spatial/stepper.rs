@@ -34,6 +34,8 @@ pub(crate) struct SpatialSetup<'a> {
     pub config: SimConfig,
     pub steering: Steering<'a>,
     pub open_loop: Option<&'a TorqueSignal>,
+    /// For open-loop runs with `torque_left`/`torque_right`: the two wheels' signals.
+    pub open_loop_wheels: Option<&'a [TorqueSignal; 2]>,
     pub actuator: Actuator,
     pub sensors: SensorState,
     pub log_measurement: bool,
@@ -148,7 +150,10 @@ pub(crate) fn simulate_spatial<C: SimController>(
         }
         let (sum, diff) = (setup.sensors.delay(tau_cmd), delay.push(delta_cmd));
         // Each wheel's actuator is half of `[actuator]` (limits are for both wheels together).
-        let wheel = [0.5 * (sum - diff), 0.5 * (sum + diff)];
+        let wheel = match setup.open_loop_wheels {
+            Some([l, r]) => [l.at(t), r.at(t)],
+            None => [0.5 * (sum - diff), 0.5 * (sum + diff)],
+        };
         let limited = [0, 1].map(|i| 0.5 * setup.actuator.limit(2.0 * wheel[i], 2.0 * previous[i], cp));
         previous = limited;
         let outcome_last = fall_time.is_some() || k == samples;
@@ -204,12 +209,14 @@ pub(crate) fn simulate_spatial<C: SimController>(
         held = limited;
         // Advance one control period under the held torques (or the open-loop signal).
         let open_loop = setup.open_loop;
-        let command_at = |tt: f64| match open_loop {
-            Some(sig) => {
+        let wheels = setup.open_loop_wheels;
+        let command_at = |tt: f64| match (wheels, open_loop) {
+            (Some([l, r]), _) => [l.at(tt), r.at(tt)],
+            (None, Some(sig)) => {
                 let v = sig.at(tt);
                 [0.5 * v, 0.5 * v]
             }
-            None => held,
+            (None, None) => held,
         };
         let t0 = t;
         match cfg.integrator {
