@@ -30,6 +30,20 @@ fn list(reg: &Registry) -> String {
         let _ = writeln!(out, "  {:width$}  {}", e.name, e.summary);
     }
     out.push_str("\nThe default is \"adaptive_robust_fuzzy\" (the paper's controller). docs/CONTROLLERS.md compares them.\n");
+    let heading = twip_core::control::heading::HEADING_KINDS;
+    let hw = heading.iter().map(|k| k.name.len()).max().unwrap_or(0);
+    out.push_str(
+        "\nHeading laws of the spatial model ([plant] model = \"spatial\"; [controller.heading] kind = ...),\n\
+         on the difference of the wheel torques while the kind above drives their sum:\n\n",
+    );
+    for k in heading {
+        let _ = writeln!(out, "  {:hw$}  {}", k.name, k.summary);
+    }
+    let _ = writeln!(
+        out,
+        "\nThe default is \"{}\". docs/TURNING.md lists their keys and compares them.",
+        twip_sim::scenario::spatial::DEFAULT_HEADING_KIND
+    );
     out
 }
 
