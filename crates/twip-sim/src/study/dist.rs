@@ -17,6 +17,7 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use std::fmt;
 use std::str::FromStr;
+use twip_core::spatial::{SPATIAL_PARAM_NAMES, SpatialParams};
 
 /// A distribution of `--vary KEY=DIST`.
 #[derive(Debug, Clone, PartialEq)]
@@ -219,9 +220,11 @@ impl Sampler {
 
 /// The scenario's own numeric value of `key`: the last base override of that key, else the value
 /// in the scenario's file, else the default the scenario validated to. Keys with a validated
-/// default: `plant.*` (the true parameters), `initial.*`, `simulation.{duration,dt,
+/// default: `plant.*` (the true parameters, with the spatial model's four of a spatial
+/// scenario), `initial.*` (and the pose `X`, `Y`, `psi`, `psi_dot` of a spatial one), `simulation.{duration,dt,
 /// control_period,fall_angle}`, `reference.{target,duration}`, `seed`, and below `controller.`
-/// whatever the kind reports ([`ControllerConfig::value`](crate::kinds::ControllerConfig::value): its documented numeric keys, e.g.
+/// the belief's spatial keys (`nominal.track_width`, ..., of a spatial scenario) and whatever the
+/// kind reports ([`ControllerConfig::value`](crate::kinds::ControllerConfig::value): its documented numeric keys, e.g.
 /// `nominal.*`, the cascade's `lambda`, `k`, `time_scale`, ..., `fuzzy.*_scale`, `adapt.*`).
 ///
 /// `Ok(None)`: no value known. `Err`: the key holds something that is not a number.
@@ -240,11 +243,17 @@ pub fn scenario_value(sc: &Scenario, key: &str) -> Result<Option<f64>, String> {
     Ok(validated_value(sc, key))
 }
 
+/// The spatial parameter `name` (one of [`SPATIAL_PARAM_NAMES`]) of `p`.
+fn spatial_param(p: &SpatialParams<f64>, name: &str) -> Option<f64> {
+    SPATIAL_PARAM_NAMES.iter().position(|n| *n == name).map(|j| p.spatial_array()[j])
+}
+
 fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
     let (section, rest) = key.split_once('.').unwrap_or((key, ""));
+    let spatial = sc.spatial.as_ref();
     match section {
         "seed" if rest.is_empty() => Some(sc.seed as f64),
-        "plant" => sc.params.get(rest),
+        "plant" => sc.params.get(rest).or_else(|| spatial_param(&spatial?.params, rest)),
         "initial" => {
             let s = &sc.initial;
             match rest {
@@ -252,6 +261,10 @@ fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
                 "theta" => Some(s.theta),
                 "x_dot" => Some(s.x_dot),
                 "theta_dot" => Some(s.theta_dot),
+                "X" => Some(spatial?.initial.px),
+                "Y" => Some(spatial?.initial.py),
+                "psi" => Some(spatial?.initial.psi),
+                "psi_dot" => Some(spatial?.initial.psi_dot),
                 _ => None,
             }
         }
@@ -270,7 +283,11 @@ fn validated_value(sc: &Scenario, key: &str) -> Option<f64> {
             "duration" => Some(sc.reference.duration),
             _ => None,
         },
-        "controller" => sc.controller.value(rest),
+        "controller" => match rest.strip_prefix("nominal.") {
+            // The belief's spatial keys are the spatial model's (the planar controller has none).
+            Some(name) if SPATIAL_PARAM_NAMES.contains(&name) => spatial_param(&spatial?.belief, name),
+            _ => sc.controller.value(rest),
+        },
         _ => None,
     }
 }
@@ -384,5 +401,30 @@ mod tests {
         let set = ["controller.scaling=paper".to_string()];
         let sc = Scenario::from_toml_str("[controller.nominal]\nbody_mass = 0.9\n", "t.toml", &set).unwrap();
         assert_eq!(scenario_value(&sc, "controller.adapt.rho_max"), Ok(Some(1.0)));
+    }
+
+    /// A spatial scenario's own values of its spatial keys: the true robot's and the belief's
+    /// four parameters and the initial pose (so that `pct` varies them).
+    #[test]
+    fn own_values_of_the_spatial_keys() {
+        let text = "[plant]\nmodel = \"spatial\"\ntrack_width = 0.2\n[initial]\npsi = 0.5\n\
+                    [controller.nominal]\nfrom = \"paper\"\n";
+        let sc = Scenario::from_toml_str(text, "t.toml", &[]).unwrap();
+        let paper = SpatialParams::<f64>::paper();
+        assert_eq!(scenario_value(&sc, "plant.track_width"), Ok(Some(0.2)));
+        assert_eq!(scenario_value(&sc, "plant.body_yaw_inertia"), Ok(Some(paper.body_yaw_inertia)));
+        assert_eq!(scenario_value(&sc, "controller.nominal.track_width"), Ok(Some(paper.track_width)));
+        assert_eq!(
+            scenario_value(&sc, "controller.nominal.wheel_diametral_inertia"),
+            Ok(Some(paper.wheel_diametral_inertia))
+        );
+        assert_eq!(scenario_value(&sc, "controller.nominal.body_mass"), Ok(Some(paper.planar.body_mass)));
+        assert_eq!(scenario_value(&sc, "initial.psi"), Ok(Some(0.5)));
+        assert_eq!(scenario_value(&sc, "initial.psi_dot"), Ok(Some(0.0)));
+        // A planar scenario has none of them.
+        let planar = Scenario::from_toml_str("", "t.toml", &[]).unwrap();
+        assert_eq!(scenario_value(&planar, "plant.track_width"), Ok(None));
+        assert_eq!(scenario_value(&planar, "controller.nominal.track_width"), Ok(None));
+        assert_eq!(scenario_value(&planar, "initial.psi"), Ok(None));
     }
 }
