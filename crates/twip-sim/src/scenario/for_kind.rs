@@ -11,7 +11,9 @@ use std::sync::Arc;
 impl Scenario {
     /// The scenario at `path` run with controller `kind`: the file's own kind keeps the file's
     /// `[controller]` table; any other kind runs with its defaults and the file's belief (the
-    /// table is replaced by `{ kind, nominal }`, so one kind's keys never reach another). Of the
+    /// table is replaced by `{ kind, nominal }`, so one kind's keys never reach another; a
+    /// spatial scenario's heading law, `[controller.heading]`, goes along to every closed-loop
+    /// kind). Of the
     /// `--set` overrides, the `controller.*` ones apply to the kinds whose keys they are (a
     /// comparison checks that each is some listed kind's), the rest to every kind. Everything else
     /// (plant, start, reference, effects, seed) is the file's. This is what `twip compare` and
@@ -88,10 +90,17 @@ impl Scenario {
             Registry::builtin().entry(kind).is_none_or(|e| e.keys().any(|k| k.key == "nominal.*"));
         let nominal =
             table.get("controller").and_then(|c| c.get("nominal")).filter(|_| takes_belief).cloned();
+        // `[controller.heading]` is the spatial model's second controller, not a key of the
+        // file's kind: it goes along to every closed-loop kind (open loop has no heading law).
+        let closed_loop = Registry::builtin().entry(kind).is_none_or(|e| e.closed_loop);
+        let heading = table.get("controller").and_then(|c| c.get("heading")).filter(|_| closed_loop).cloned();
         let mut ctl = toml::Table::new();
         ctl.insert("kind".into(), toml::Value::String(kind.to_string()));
         if let Some(n) = nominal {
             ctl.insert("nominal".into(), n);
+        }
+        if let Some(h) = heading {
+            ctl.insert("heading".into(), h);
         }
         table.insert("controller".into(), toml::Value::Table(ctl));
         let text = toml::to_string(&table).map_err(|e| {
@@ -160,5 +169,26 @@ mod tests {
         assert!(overrides_for_kinds(&["lqr"], &["controller.kind=pid".into()]).is_err());
         // A single kind's loading stays strict: a key it does not have is an error, not dropped.
         assert!(Scenario::default_for_kind(&["controller.no_such_key=1".into()], "lqr").is_err());
+    }
+
+    /// The heading law of a spatial scenario is the same for every kind it is run with (by
+    /// `--set controller.kind=K` and by `twip compare`), not only for the file's own kind.
+    #[test]
+    fn the_heading_law_goes_along_to_other_kinds() {
+        let text = "[plant]\nmodel = \"spatial\"\n[controller]\nkind = \"adaptive_robust_fuzzy\"\n\
+                    [controller.heading]\nkind = \"pd\"\nomega_n = 4.0\n";
+        let heading = |sc: &Scenario| sc.spatial.as_ref().unwrap().heading;
+        let own = Scenario::from_toml_str(text, "t.toml", &[]).unwrap();
+        assert_eq!(heading(&own).kind, "pd");
+        for other in [
+            Scenario::from_toml_str(text, "t.toml", &["controller.kind=lqr".into()]).unwrap(),
+            Scenario::from_toml_str_for_kind(text, "t.toml", &[], "lqr").unwrap(),
+        ] {
+            assert_eq!(other.controller.kind(), "lqr");
+            assert_eq!(heading(&other), heading(&own));
+        }
+        // Open loop takes no heading law.
+        let open = Scenario::from_toml_str_for_kind(text, "t.toml", &[], "open_loop").unwrap();
+        assert_eq!(heading(&open).kind, "none");
     }
 }
