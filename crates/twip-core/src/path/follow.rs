@@ -79,6 +79,7 @@
 //! between robot and reference), one profile (≤ [`super::MAX_LOOKAHEAD_PIECES`] pieces), two
 //! `atan2`, a few `sin_cos` and one `atan`.
 
+use super::angle;
 use super::shapes::{Blended, Piece};
 use super::speed::SpeedLimits;
 use super::{Path, PathPoint, fields};
@@ -338,7 +339,7 @@ impl<'a, T: Real> PathFollower<'a, T> {
         // Difference channel: line of sight, its rate, the reference filter.
         let (e, chi, kappa) = (proj.cross_track, proj.heading, proj.point.curvature);
         let delta = c.lookahead;
-        let (sn, cs) = (s.psi - chi).sin_cos();
+        let (sn, cs) = angle::sin_cos(s.psi - chi);
         let stretch = cs / (T::one() - kappa * e).max(T::of(0.1));
         let s_dot = s.x_dot * stretch;
         let e_dot = s.x_dot * sn;

@@ -36,6 +36,10 @@
 //! the whole path once (a polyline's length). For lines, circles and figure-eights every piece is
 //! found in O(1).
 //!
+//! The angles are unwrapped, so their sines and cosines are beyond [`crate::trig`]'s `|x| ≤ π/4`:
+//! in `f32` the path code reduces them by multiples of π/2 itself and uses [`crate::trig`]'s `f32`
+//! polynomials (within about 1 ulp of the exact values; `f64` calls `libm` as ever).
+//!
 //! ```
 //! use twip_core::path::Path;
 //! use core::f64::consts::PI;
@@ -49,6 +53,7 @@
 //! assert!((proj.s - PI).abs() < 1e-12 && (proj.cross_track + 0.5).abs() < 1e-12); // outside = right
 //! ```
 
+mod angle;
 mod follow;
 mod project;
 mod shapes;

@@ -2,6 +2,7 @@
 //! a hint (the previous projection), so that a figure-eight's crossing or a circle's later turns
 //! are never mistaken for the piece the robot is on.
 
+use super::angle;
 use super::shapes::{Blended, Piece};
 use super::{PathPoint, Projection};
 use crate::Real;
@@ -37,13 +38,13 @@ fn on_piece<T: Real>(piece: &Piece<T>, p: [T; 2], s_hint: T, lo: T, hi: T) -> Op
     let u_hint = clamp(u_hint, ua, ub);
     let k = piece.curvature;
     if k == z {
-        let (sn, cs) = piece.heading.sin_cos();
+        let (sn, cs) = angle::sin_cos(piece.heading);
         let along = (p[0] - piece.start[0]) * cs + (p[1] - piece.start[1]) * sn;
         return nearest(piece, p, &[clamp(along, ua, ub)]);
     }
     // The circle's centre; the point of tangent heading θ is `centre + (1/κ)(sin θ, −cos θ)`, so
     // the nearest point to `p` on the whole circle has θ = angle(p − centre) + sign(κ) π/2.
-    let (sn, cs) = piece.heading.sin_cos();
+    let (sn, cs) = angle::sin_cos(piece.heading);
     let inv = k.recip();
     let (cx, cy) = (piece.start[0] - inv * sn, piece.start[1] + inv * cs);
     let (rx, ry) = (p[0] - cx, p[1] - cy);
@@ -114,7 +115,7 @@ impl<T: Real> Blended<'_, T> {
             consider(&q);
         }
         let Some((_, point, piece)) = best else { return (Projection::default(), home) };
-        let (sn, cs) = point.heading.sin_cos();
+        let (sn, cs) = angle::sin_cos(point.heading);
         let cross_track = (p[1] - point.pos[1]) * cs - (p[0] - point.pos[0]) * sn;
         (Projection { s: point.s, point, cross_track, heading: point.heading }, piece)
     }

@@ -1,6 +1,6 @@
 //! The pieces of constant curvature every path is made of, walked one neighbour at a time.
 
-use super::{Path, PathPoint, fields};
+use super::{Path, PathPoint, angle, fields};
 use crate::real::wrap_angle;
 use crate::{ParamError, Real};
 
@@ -24,7 +24,7 @@ pub struct Piece<T> {
 
 /// `sin(x) / x`, exact to rounding near 0.
 fn sinc<T: Real>(x: T) -> T {
-    if x.abs() < T::of(1e-4) { T::one() - x * x / T::of(6.0) } else { x.sin() / x }
+    if x.abs() < T::of(1e-4) { T::one() - x * x / T::of(6.0) } else { angle::sin(x) / x }
 }
 
 impl<T: Real> Piece<T> {
@@ -41,7 +41,7 @@ impl<T: Real> Piece<T> {
         let u = crate::real::clamp(u, T::zero(), self.length);
         let half = self.curvature * u * T::of(0.5);
         let chord = u * sinc(half);
-        let (sn, cs) = (self.heading + half).sin_cos();
+        let (sn, cs) = angle::sin_cos(self.heading + half);
         PathPoint {
             pos: [self.start[0] + chord * cs, self.start[1] + chord * sn],
             heading: self.heading + self.curvature * u,
@@ -137,7 +137,7 @@ impl<'a, T: Real> Blended<'a, T> {
                 Some(Piece { start, heading, curvature: z, length, s0: z, index: 0 })
             }
             Path::Circle { center, radius, start_angle, turns, ccw } => {
-                let (sn, cs) = start_angle.sin_cos();
+                let (sn, cs) = angle::sin_cos(start_angle);
                 let quarter = T::FRAC_PI_2();
                 let (heading, curvature) = if ccw {
                     (start_angle + quarter, radius.recip())
