@@ -313,7 +313,7 @@ impl<'a, T: Real> PathFollower<'a, T> {
         // on along the end's tangent, so that a robot that overshoots the end (a balancing
         // position loop does) does not drag the reference beyond it.
         let beyond = if proj.s >= self.length {
-            let (sn, cs) = proj.heading.sin_cos();
+            let (sn, cs) = angle::sin_cos(proj.heading);
             ((s.px - proj.point.pos[0]) * cs + (s.py - proj.point.pos[1]) * sn).max(z)
         } else {
             z
