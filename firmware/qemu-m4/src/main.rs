@@ -27,9 +27,6 @@
 #![no_std]
 #![no_main]
 
-mod icount;
-
-use core::fmt;
 use core::hint::black_box;
 use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, hprintln};
@@ -42,12 +39,13 @@ use twip_core::control::pd_fuzzy::{PdFuzzy, PdFuzzyConfig};
 use twip_core::control::pid::{CascadePid, PidConfig};
 use twip_core::control::spong::RobustGains;
 use twip_core::control::takagi_sugeno::{TakagiSugeno, TakagiSugenoDesign};
-use twip_core::design::{DEFAULT_POLES, DesignError, LqrWeights};
+use twip_core::design::{DEFAULT_POLES, LqrWeights};
 use twip_core::fuzzy::FuzzyBalance;
 use twip_core::integrate::rk4_step;
-use twip_core::{Controller, Model, ParamError, Params, Real, Reference, Setpoint, State, linearize};
+use twip_core::{Controller, Model, Params, Real, Reference, Setpoint, State, linearize};
 
-use icount::Counter;
+use twip_firmware_qemu_m4::icount::{self, Counter};
+use twip_firmware_qemu_m4::{Failure, exit};
 
 /// Control period and integrator step [s].
 const DT: f32 = 1e-3;
@@ -75,63 +73,8 @@ const NAMES: [&str; 9] = [
 /// The sample whose `control` calls are measured for stack use (mid-move).
 const STACK_SAMPLE: u32 = 4000;
 
-/// Why the run failed.
-enum Failure {
-    Config(&'static str, ParamError),
-    Design(&'static str, DesignError),
-    Calibration(icount::NotInstructionCounted),
-    NonFiniteTorque { k: u32 },
-    NonFiniteState { k: u32 },
-    Fall { k: u32, theta: f32 },
-}
-
-impl fmt::Display for Failure {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Config(what, e) => write!(f, "{what}: {e}"),
-            Self::Design(what, e) => write!(f, "{what}: {e}"),
-            Self::Calibration(c) => write!(
-                f,
-                "SysTick does not count instructions ({} instructions took {} ticks); run under `-icount shift=0`",
-                c.instructions, c.ticks
-            ),
-            Self::NonFiniteTorque { k } => write!(f, "non-finite torque at sample {k}"),
-            Self::NonFiniteState { k } => write!(f, "non-finite state after sample {k}"),
-            Self::Fall { k, theta } => write!(f, "fall after sample {k}: theta = {theta} rad"),
-        }
-    }
-}
-
-/// Per-call instruction counts of one piece of work.
-struct Samples {
-    name: &'static str,
-    values: [u32; SAMPLES],
-    len: usize,
-}
-
-impl Samples {
-    const fn new(name: &'static str) -> Self {
-        Self { name, values: [0; SAMPLES], len: 0 }
-    }
-
-    fn push(&mut self, v: u32) {
-        if let Some(slot) = self.values.get_mut(self.len) {
-            *slot = v;
-            self.len += 1;
-        }
-    }
-
-    /// Prints `instructions,<name>,<min>,<median>,<max>,<samples>`.
-    fn report(&mut self) {
-        let v = &mut self.values[..self.len];
-        v.sort_unstable();
-        let (min, med, max) = match v {
-            [] => (0, 0, 0),
-            _ => (v[0], v[v.len() / 2], v[v.len() - 1]),
-        };
-        hprintln!("instructions,{},{},{},{},{}", self.name, min, med, max, v.len());
-    }
-}
+/// Per-call instruction counts, one per measured sample.
+type Samples = twip_firmware_qemu_m4::Samples<SAMPLES>;
 
 /// Instructions of one `control` call on a copy of `c` (the copy itself is subtracted).
 fn control_cost<C: Controller<f32> + Clone>(ic: &Counter, c: &C, s: &State<f32>, sp: &Setpoint<f32>) -> u32 {
@@ -201,16 +144,7 @@ fn control_stack<C: Controller<f32> + Clone>(c: &C, s: &State<f32>, sp: &Setpoin
 
 #[entry]
 fn main() -> ! {
-    match run() {
-        Ok(()) => debug::exit(debug::EXIT_SUCCESS),
-        Err(why) => {
-            hprintln!("error: {}", why);
-            debug::exit(debug::EXIT_FAILURE);
-        }
-    }
-    loop {
-        cortex_m::asm::wfi();
-    }
+    exit(run())
 }
 
 fn run() -> Result<(), Failure> {

@@ -38,7 +38,10 @@
 //!
 //! The angles are unwrapped, so their sines and cosines are beyond [`crate::trig`]'s `|x| ≤ π/4`:
 //! in `f32` the path code reduces them by multiples of π/2 itself and uses [`crate::trig`]'s `f32`
-//! polynomials (within about 1 ulp of the exact values; `f64` calls `libm` as ever).
+//! polynomials (within about 1 ulp of the exact values; `f64` calls `libm` as ever). Measured on a
+//! Cortex-M4F (QEMU, the figure-eight of `firmware/qemu-m4/src/bin/turning.rs`,
+//! `docs/EMBEDDED.md`): 1,775 instructions per `f32` [`PathFollower::follow`] (median), 2,853 at
+//! the crossing, where both lobes are searched; with `libm`'s `sinf`/`cosf` it was 15,792.
 //!
 //! ```
 //! use twip_core::path::Path;
