@@ -28,6 +28,9 @@ fn every_planar_scenario_is_reproduced_by_the_spatial_plant() {
         if planar.actuation != twip_sim::plant::Actuation::Underactuated {
             continue; // the fully actuated twin has no spatial counterpart
         }
+        if planar.spatial.is_some() {
+            continue; // a spatial scenario already (turn-*.toml): there is no planar run to reproduce
+        }
         let spatial = match Scenario::from_file(&path, &["plant.model=\"spatial\"".to_string()]) {
             Ok(s) => s,
             Err(e) => panic!("{}: {e}", path.display()),
