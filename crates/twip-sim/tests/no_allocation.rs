@@ -33,9 +33,15 @@ fn the_cascade_and_rk4_loop_never_allocate() {
 
 /// Allocations of one run of the shipped scenario `file` with `duration`.
 fn allocations(file: &str, duration: f64, record: bool) -> u64 {
+    allocations_with(file, duration, record, &[])
+}
+
+/// [`allocations`] with more `--set` overrides.
+fn allocations_with(file: &str, duration: f64, record: bool, sets: &[&str]) -> u64 {
     let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
-    let sc = Scenario::from_file(std::path::Path::new(&path), &[format!("simulation.duration={duration:?}")])
-        .unwrap();
+    let mut overrides = vec![format!("simulation.duration={duration:?}")];
+    overrides.extend(sets.iter().map(|s| s.to_string()));
+    let sc = Scenario::from_file(std::path::Path::new(&path), &overrides).unwrap();
     let mut fell = false;
     let info = measure(|| {
         let run = run_scenario(&sc, record).unwrap();
@@ -63,6 +69,28 @@ fn a_run_allocates_only_while_setting_up() {
             eprintln!("{file}, record = {record}: {short} allocations (2 s), {long} (20 s)");
             assert_eq!(short, long, "{file}, record = {record}: {short} vs {long} allocations");
             assert!(short < 100, "{file}, record = {record}: {short} allocations to set up");
+        }
+    }
+}
+
+#[test]
+fn a_spatial_run_allocates_only_while_setting_up() {
+    // The two-channel loop with a path follower, a spin, the person-sized robot, and the planar
+    // sensors with their delay line on the spatial plant: 2 s and 20 s runs make the same number
+    // of allocations.
+    let cases: [(&str, &[&str]); 4] = [
+        ("turn-figure-eight.toml", &[]),
+        ("turn-spin.toml", &[]),
+        ("turn-segway-circle.toml", &[]),
+        ("effect-sensors.toml", &["plant.model=\"spatial\""]),
+    ];
+    for (file, sets) in cases {
+        for record in [false, true] {
+            let short = allocations_with(file, 2.0, record, sets);
+            let long = allocations_with(file, 20.0, record, sets);
+            eprintln!("{file} {sets:?}, record = {record}: {short} allocations (2 s), {long} (20 s)");
+            assert_eq!(short, long, "{file}, record = {record}: {short} vs {long} allocations");
+            assert!(short < 200, "{file}, record = {record}: {short} allocations to set up");
         }
     }
 }
