@@ -34,7 +34,7 @@ const PRINT_PERIOD: f64 = 0.01;
 /// The budget for one whole controller step (follow + cascade + heading + torque split),
 /// instructions at the worst sample.
 const STEP_BUDGET: u64 = 1500;
-/// What the step may cost until then: the measured worst sample is 3,750 (at the figure-eight's
+/// What the step may cost until then: the measured worst sample is 3,757 (at the figure-eight's
 /// crossing, where the projection searches both lobes); this catches a regression such as a
 /// return of `libm`'s software-`f64` sine (28,800 at worst), not the last few hundred.
 const STEP_CEILING: u64 = 5000;
@@ -176,7 +176,7 @@ fn turning_firmware_on_a_cortex_m4_follows_the_figure_eight_like_the_host() {
 }
 
 #[test]
-#[ignore = "the issue's 1,500-instruction budget for a turning step does not hold yet (worst sample 3,750: docs/EMBEDDED.md, \"Turning on the target\")"]
+#[ignore = "the issue's 1,500-instruction budget for a turning step does not hold yet (worst sample 3,757: docs/EMBEDDED.md, \"Turning on the target\")"]
 fn turning_step_fits_the_1500_instruction_budget() {
     let Some(r) = turning_report("firmware_turning") else { return };
     let step = r.counts("controller_step");
