@@ -44,18 +44,13 @@ fn figure_eight_with_the_papers_cascade_and_the_adaptive_robust_heading_law() {
 fn figure_eight_with_thirty_percent_belief_errors() {
     // Every belief parameter 30 % high, then 30 % low: the two corners of the ±30 % box where
     // all errors push the same way (the mixed corners are in tests/turning_study.rs).
-    let keys = [
-        "wheel_mass",
-        "wheel_inertia",
-        "body_mass",
-        "body_inertia",
-        "com_distance",
-        "wheel_radius",
-        "track_width",
-        "body_roll_inertia",
-        "body_yaw_inertia",
-        "wheel_diametral_inertia",
-    ];
+    // The ten parameters: the core's planar and spatial names without gravity.
+    let keys: Vec<&str> = twip_core::params::PARAM_NAMES
+        .iter()
+        .chain(&twip_core::spatial::SPATIAL_PARAM_NAMES)
+        .copied()
+        .filter(|n| *n != "gravity")
+        .collect();
     let paper = twip_core::spatial::SpatialParams::<f64>::paper();
     for factor in [1.3, 0.7] {
         let sets: Vec<String> = keys

@@ -6,7 +6,7 @@
 //! when the controllers' belief of each of the spatial model's ten parameters is 30 % off.
 //!
 //! The true robot is the paper's; the belief `controller.nominal.<key>` is the paper's value
-//! times 1.3 (`+`) or 0.7 (`-`). Sign patterns over the keys in the order of [`KEYS`]:
+//! times 1.3 (`+`) or 0.7 (`-`). Sign patterns over the keys in the order of [`keys`]:
 //!
 //! | corner | pattern | what it is |
 //! | --- | --- | --- |
@@ -23,23 +23,17 @@
 
 use rayon::prelude::*;
 use std::path::PathBuf;
+use twip_core::params::PARAM_NAMES;
 use twip_core::spatial::{SPATIAL_PARAM_NAMES, SpatialParams};
 use twip_sim::scenario::Edit;
 use twip_sim::{Scenario, run_scenario};
 
-/// The spatial model's ten parameters.
-const KEYS: [&str; 10] = [
-    "wheel_mass",
-    "wheel_inertia",
-    "body_mass",
-    "body_inertia",
-    "com_distance",
-    "wheel_radius",
-    "track_width",
-    "body_roll_inertia",
-    "body_yaw_inertia",
-    "wheel_diametral_inertia",
-];
+/// The spatial model's ten parameters: the core's planar and spatial names without gravity
+/// (wheel_mass, wheel_inertia, body_mass, body_inertia, com_distance, wheel_radius, track_width,
+/// body_roll_inertia, body_yaw_inertia, wheel_diametral_inertia).
+fn keys() -> Vec<&'static str> {
+    PARAM_NAMES.iter().chain(&SPATIAL_PARAM_NAMES).copied().filter(|n| *n != "gravity").collect()
+}
 
 /// The corners of the table above.
 const CORNERS: [&str; 8] = [
@@ -54,11 +48,7 @@ const CORNERS: [&str; 8] = [
 ];
 
 fn paper_value(name: &str) -> f64 {
-    let p = SpatialParams::<f64>::paper();
-    match SPATIAL_PARAM_NAMES.iter().position(|n| *n == name) {
-        Some(j) => p.spatial_array()[j],
-        None => p.planar.get(name).unwrap(),
-    }
+    SpatialParams::<f64>::paper().get(name).unwrap()
 }
 
 #[test]
@@ -71,7 +61,7 @@ fn the_figure_eight_meets_the_criterion_at_the_corners_of_the_belief_box() {
     let results: Vec<(bool, String)> = CORNERS
         .par_iter()
         .map(|pattern| {
-            let edits: Vec<Edit> = KEYS
+            let edits: Vec<Edit> = keys()
                 .iter()
                 .zip(pattern.chars())
                 .map(|(k, sign)| {

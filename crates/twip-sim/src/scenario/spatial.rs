@@ -6,6 +6,7 @@ use super::spec::{HeadingSpec, InitialSpec, ParamsSpec, PathSpec, ScenarioSpec};
 use super::validate::Context;
 use crate::effects::Event;
 use crate::kinds::ControllerConfig;
+use crate::kinds::common::quoted;
 use crate::spatial::{
     HEADING_REFERENCE_KINDS, HeadingChoice, HeadingReference, PATH_KINDS, PathScenario, PathShape,
     SpatialEvent, SpatialScenario,
@@ -373,7 +374,7 @@ fn heading(
 fn path(ctx: &Context<'_>, p: &PathSpec) -> Result<PathScenario, ScenarioError> {
     use twip_core::path::{FollowerConfig, PathFollower, fields as pf};
     let Some(kind_given) = p.kind.as_deref() else {
-        return Err(ctx.err("path.kind", format!("is required; allowed: {}", quote(&PATH_KINDS))));
+        return Err(ctx.err("path.kind", format!("is required; allowed: {}", quoted(&PATH_KINDS))));
     };
     let kind = ctx.choice("path.kind", Some(kind_given), "line", &PATH_KINDS)?;
     let kind: &'static str = PATH_KINDS.iter().find(|k| **k == kind).copied().unwrap_or("line");
@@ -391,7 +392,7 @@ fn path(ctx: &Context<'_>, p: &PathSpec) -> Result<PathScenario, ScenarioError> 
         if given && !kinds.contains(&kind) {
             return Err(ctx.err(
                 &format!("path.{key}"),
-                format!("is not a key of path kind `{kind}` (it is one of {})", quote(kinds)),
+                format!("is not a key of path kind `{kind}` (it is one of {})", quoted(kinds)),
             ));
         }
     }
@@ -476,9 +477,4 @@ fn path(ctx: &Context<'_>, p: &PathSpec) -> Result<PathScenario, ScenarioError> 
     };
     PathFollower::try_new(follower, shape.path()).map_err(|e| ctx.err(key, format!("{}: {e}", e.field())))?;
     Ok(PathScenario { kind, shape, follower })
-}
-
-/// `a`, `b` and `c` as the error messages list choices.
-fn quote(items: &[&str]) -> String {
-    crate::kinds::common::quoted(items)
 }

@@ -172,15 +172,7 @@ pub fn run_scenario(sc: &Scenario, record: bool) -> Result<Run, SimError> {
 /// What [`simulate`] needs of a scenario besides the controller, with the random parts of the
 /// disturbances and sensors drawn from the scenario's seed on stream `sc.noise_stream`.
 pub(crate) fn setup_of(sc: &Scenario) -> Setup<'_> {
-    let mut plant = sc.plant();
-    let samples = sc.sim.samples() as usize;
-    for (i, d) in plant.disturbances.iter_mut().enumerate() {
-        d.realize(
-            &mut generator(sc.seed, sc.noise_stream, NoiseSource::Wind(i)),
-            samples,
-            sc.sim.control_period,
-        );
-    }
+    let plant = realized_plant(sc);
     let sensors =
         SensorState::new(sc.effects.sensors, generator(sc.seed, sc.noise_stream, NoiseSource::Sensors));
     Setup {
@@ -197,4 +189,19 @@ pub(crate) fn setup_of(sc: &Scenario) -> Setup<'_> {
         sensors,
         events: &sc.effects.events,
     }
+}
+
+/// The scenario's plant with its disturbances' random parts drawn from the scenario's seed on
+/// stream `sc.noise_stream` (what every run, planar or spatial, starts from).
+pub(crate) fn realized_plant(sc: &Scenario) -> Plant {
+    let mut plant = sc.plant();
+    let samples = sc.sim.samples() as usize;
+    for (i, d) in plant.disturbances.iter_mut().enumerate() {
+        d.realize(
+            &mut generator(sc.seed, sc.noise_stream, NoiseSource::Wind(i)),
+            samples,
+            sc.sim.control_period,
+        );
+    }
+    plant
 }

@@ -81,15 +81,7 @@ pub fn run_spatial(sc: &Scenario, spatial: &SpatialScenario, record: bool) -> Re
 /// What a spatial run needs besides its controllers, with the random parts drawn from the
 /// scenario's seed on its noise stream (the same generators as a planar run).
 fn setup_of<'a>(sc: &'a Scenario, spatial: &'a SpatialScenario) -> SpatialSetup<'a> {
-    let mut planar = sc.plant();
-    let samples = sc.sim.samples() as usize;
-    for (i, d) in planar.disturbances.iter_mut().enumerate() {
-        d.realize(
-            &mut generator(sc.seed, sc.noise_stream, NoiseSource::Wind(i)),
-            samples,
-            sc.sim.control_period,
-        );
-    }
+    let planar = crate::simulate::realized_plant(sc);
     let model = SpatialModel::try_new(spatial.params).unwrap_or_else(|_| unreachable!("validated"));
     let plant = SpatialPlant {
         model,

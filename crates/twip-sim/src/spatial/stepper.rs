@@ -195,7 +195,6 @@ pub(crate) fn simulate_spatial<C: SimController>(
                 put(measured_planar.x);
                 put(measured_planar.theta);
             }
-            let _ = j;
             let split = first_signal + names.len();
             controller.signals(&mut row[first_signal..split]);
             if let Some(h) = heading.as_ref() {
