@@ -87,6 +87,12 @@ pub enum Command {
     /// Example: twip controllers pid
     #[command(after_long_help = crate::commands::controllers::AFTER_HELP)]
     Controllers(crate::commands::controllers::ControllersArgs),
+    /// Identify the robot from an experiment log: pi with 95 % intervals, friction, delay, tilt
+    /// bias, fit quality; identified.json, identified.toml and figures.
+    ///
+    /// Example: twip identify out/excite/log.csv --wheel-radius 0.03 --out out/identified
+    #[command(after_long_help = crate::commands::identify::AFTER_HELP)]
+    Identify(crate::commands::identify::IdentifyArgs),
     /// LQR design on the controller's belief: prints K, P, the closed-loop eigenvalues.
     ///
     /// Example: twip lqr --q 10,10,1,0.1 --r 10 --json

@@ -160,8 +160,14 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// The names of the files twip writes into an output folder (the folder's own files, which a new
 /// run replaces).
-const OWN_FILES: [&str; 15] = [
+const OWN_FILES: [&str; 21] = [
     "trajectory.csv",
+    "identified.json",
+    "identified.toml",
+    "fit.png",
+    "fit.svg",
+    "residuals.png",
+    "residuals.svg",
     "summary.json",
     "scenario.toml",
     "response.png",

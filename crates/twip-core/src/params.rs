@@ -156,6 +156,54 @@ impl<T: Real> Pi<T> {
     pub const fn pi4(&self) -> T {
         self.0[3]
     }
+
+    /// `true` when `pi` can belong to a robot: every entry finite and > 0 and
+    /// `pi1 pi3 > pi2²` (the mass matrix positive definite at every tilt).
+    #[must_use]
+    pub fn is_physical(&self) -> bool {
+        let [p1, p2, p3, _] = self.0;
+        self.0.iter().all(|v| v.is_finite() && *v > T::zero()) && p1 * p3 > p2 * p2
+    }
+
+    /// A robot with exactly these lumped parameters on wheels of radius `wheel_radius` (`None`
+    /// when `pi` is not [physical](Self::is_physical) or the radius is not finite and > 0).
+    ///
+    /// The plant's motion depends on `pi` and `r` alone, so every robot with the same `pi` and
+    /// `r` moves alike; this one is the representative the identification and its re-simulation
+    /// use: `g = pi4 / pi2`, `l = c pi3 / pi2` with `c = (1 + pi2² / (pi1 pi3)) / 2` (so that
+    /// `Jp = (1 - c) pi3 > 0` and `Mp = pi2 / l < pi1`), and the rest of `pi1` split evenly
+    /// between wheel mass and `Jw / r²`.
+    ///
+    /// ```
+    /// use twip_core::Params;
+    /// let pi = Params::<f64>::paper().pi();
+    /// let same = pi.equivalent_params(0.03).unwrap().pi();
+    /// for (a, b) in pi.0.iter().zip(same.0) {
+    ///     assert!((a - b).abs() <= 1e-15 * a.abs());
+    /// }
+    /// ```
+    #[must_use]
+    pub fn equivalent_params(&self, wheel_radius: T) -> Option<Params<T>> {
+        if !(self.is_physical() && wheel_radius.is_finite() && wheel_radius > T::zero()) {
+            return None;
+        }
+        let [p1, p2, p3, p4] = self.0;
+        let half = T::of(0.5);
+        let c = half * (T::one() + p2 * p2 / (p1 * p3));
+        let l = c * p3 / p2;
+        let mp = p2 / l;
+        let rest = p1 - mp;
+        let p = Params {
+            wheel_mass: half * rest,
+            wheel_inertia: half * rest * wheel_radius * wheel_radius,
+            body_mass: mp,
+            body_inertia: p3 - mp * l * l,
+            com_distance: l,
+            wheel_radius,
+            gravity: p4 / p2,
+        };
+        p.validate().is_ok().then_some(p)
+    }
 }
 
 #[cfg(test)]

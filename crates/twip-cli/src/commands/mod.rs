@@ -6,6 +6,7 @@ pub mod compare;
 pub mod controllers;
 mod figures;
 mod fuzzy;
+pub mod identify;
 mod linearize;
 pub mod lqr;
 pub mod merge;
@@ -40,6 +41,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Lqr(a)) => lqr::run(a),
         Some(Command::Controllers(a)) => controllers::run(a),
+        Some(Command::Identify(a)) => identify::run(a),
     }
 }
 

@@ -21,6 +21,7 @@ mod draw;
 mod font;
 mod gif;
 mod heatmap;
+pub mod identify;
 mod legend;
 pub mod robot;
 mod signals;

@@ -1,0 +1,239 @@
+//! `twip identify`: the robot's parameters from an experiment log.
+
+use crate::BadInput;
+use crate::cli::ForceArgs;
+use crate::output::{OutDir, write_atomic};
+use crate::plot::Meta;
+use crate::plot::identify::{FitSeries, fit, residuals};
+use anyhow::{Context, Result};
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use twip_ident::{ExperimentLog, Identified, Options, identify};
+
+/// Shown after `twip identify --help`.
+pub const AFTER_HELP: &str = "\
+THE LOG: a CSV with a header; columns by name, any order, extra columns ignored. Required: t [s],
+x [m] (wheel travel, r x wheel angle), theta [rad] (the tilt as the robot estimates it, > 0 leaning
+toward +x), tau [N m] (the total torque the controller COMMANDED, before any delay; or tau_left and
+tau_right). Optional: theta_dot [rad/s] (the gyro: used when present). A fixed rate of 50 to
+2000 Hz, at least 5 s, recorded while the robot balances (closed loop is the normal case). twip's
+own trajectory.csv is a valid log, and so is the log.csv `twip excite` writes.
+
+WRITES (into --out): identified.json (pi with 95 % intervals, physical parameters, friction, delay,
+tilt bias, fit quality, method), identified.toml ([plant], [friction], [sensors] and
+[controller.nominal] blocks to paste into a scenario, or to load with `twip simulate SCEN
+--set-from identified.toml`), fit.png/.svg (measured vs re-simulated x, theta and the torque) and
+residuals.png/.svg.
+
+THE METHOD (docs/IDENTIFY.md): least squares on the regressor of eqs 4.3/4.4 with zero-phase
+filtered derivatives, then multi-step output-error minimization (Levenberg-Marquardt over pi,
+friction, tilt bias and each window's initial state; the command, delayed, as the input), which is
+consistent in closed loop.
+
+EXAMPLES:
+  twip excite scenarios/excite-paper.toml --out out/excite
+  twip identify out/excite/log.csv --wheel-radius 0.03 --out out/identified
+  twip identify robot.csv --wheel-radius 0.065 --total-mass 1.22 --wheel-mass 0.12 \\
+      --validate robot-second-run.csv --out out/my-robot";
+
+/// `twip identify`.
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    /// The experiment log (CSV).
+    pub log: PathBuf,
+    /// Wheel radius [m] (measure it: it sets the scale of x).
+    #[arg(long, value_name = "M")]
+    pub wheel_radius: f64,
+    /// The robot's total weighed mass [kg]: makes wheel_inertia identifiable.
+    #[arg(long, value_name = "KG")]
+    pub total_mass: Option<f64>,
+    /// The weighed mass of both wheels [kg]: with --total-mass makes body_mass, com_distance and
+    /// body_inertia identifiable (alone: assuming disc wheels).
+    #[arg(long, value_name = "KG")]
+    pub wheel_mass: Option<f64>,
+    /// A second log of the same robot to validate the model on (fit quality only).
+    #[arg(long, value_name = "LOG2.csv")]
+    pub validate: Option<PathBuf>,
+    /// Largest actuation delay tried [samples].
+    #[arg(long, value_name = "N", default_value_t = Options::new(1.0).max_delay)]
+    pub max_delay: usize,
+    /// Length of the output-error windows [s].
+    #[arg(long, value_name = "S", default_value_t = Options::new(1.0).window)]
+    pub window: f64,
+    /// Output directory (default `out/identify-<log file stem>`).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Output folder policy.
+    #[command(flatten)]
+    pub force: ForceArgs,
+}
+
+fn read_log(path: &Path) -> Result<ExperimentLog> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the log", path.display()))?;
+    ExperimentLog::parse(&text).map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
+}
+
+/// `twip identify`.
+pub fn run(a: IdentifyArgs) -> Result<()> {
+    let mut o = Options::new(a.wheel_radius);
+    o.total_mass = a.total_mass;
+    o.wheel_mass = a.wheel_mass;
+    o.max_delay = a.max_delay;
+    o.window = a.window;
+    let log = read_log(&a.log)?;
+    let validation = a.validate.as_deref().map(read_log).transpose()?;
+    let dir = a.out.clone().unwrap_or_else(|| {
+        let stem = a.log.file_stem().and_then(|s| s.to_str()).unwrap_or("log");
+        PathBuf::from("out").join(format!("identify-{stem}"))
+    });
+    let out = OutDir::prepare(&dir, a.force.force)?;
+    eprintln!(
+        "identifying from {} ({} samples, {:.0} Hz, {:.1} s)...",
+        a.log.display(),
+        log.len(),
+        log.rate(),
+        log.duration()
+    );
+    let start = std::time::Instant::now();
+    let mut id = identify(&log, &o).map_err(|e| BadInput(format!("{}: {e}", a.log.display())))?;
+    if let (Some(v), Some(path)) = (&validation, &a.validate) {
+        id.validate_on(v).map_err(|e| BadInput(format!("{}: {e}", path.display())))?;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let stage = out.path();
+    let json = serde_json::to_string_pretty(&id)? + "\n";
+    write_atomic(&stage.join("identified.json"), json.as_bytes())?;
+    write_atomic(&stage.join("identified.toml"), toml_blocks(&id, &a).as_bytes())?;
+    let (_, pred) = id.predict(&log).map_err(|e| BadInput(format!("{}: {e}", a.log.display())))?;
+    let series = FitSeries {
+        t: &log.t,
+        x: (&log.x, &pred.x),
+        theta: (&log.theta, &pred.theta),
+        tau: (&log.tau, &pred.tau_applied),
+    };
+    let q = &id.fit.estimation;
+    let meta = Meta {
+        title: format!("Identified from {}", a.log.display()),
+        subtitle: format!(
+            "pi = [{}], delay {} samples, theta bias {:.4} rad; multi-step ({:.2} s windows) NRMSE x {:.2e}, theta {:.2e}",
+            id.pi.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(", "),
+            id.delay_samples,
+            id.theta_bias.value,
+            q.multi_step_horizon_s,
+            q.multi_step.x,
+            q.multi_step.theta
+        ),
+        ..Meta::default()
+    };
+    let mut shown = Vec::new();
+    for (stem, fig) in [("fit", fit(&series, &meta)), ("residuals", residuals(&series, &meta))] {
+        for p in fig.save_pair(stage, stem)? {
+            shown.push(out.shown(&p));
+        }
+    }
+    out.commit().context("writing the results")?;
+    print_result(&id, elapsed);
+    println!("wrote {}: identified.json, identified.toml", dir.display());
+    for p in shown {
+        println!("  {}", p.display());
+    }
+    Ok(())
+}
+
+fn print_result(id: &Identified, elapsed: f64) {
+    println!("identified in {elapsed:.2} s ({} iterations)", id.method.iterations);
+    for (i, (v, c)) in id.pi.iter().zip(id.pi_ci95).enumerate() {
+        println!("  pi{} = {v:.6} ± {c:.2e} ({:.2} %)", i + 1, 100.0 * c / v.abs());
+    }
+    println!("  pi4/pi2 = {:.4} m/s² ({:+.2} % from g)", id.pi4_over_pi2, 100.0 * id.gravity_check);
+    let f = &id.friction;
+    for (n, e) in [
+        ("wheel_viscous", f.wheel_viscous),
+        ("wheel_coulomb", f.wheel_coulomb),
+        ("bearing_viscous", f.bearing_viscous),
+        ("bearing_coulomb", f.bearing_coulomb),
+    ] {
+        println!("  {n} = {:.4e} ± {:.1e}", e.value, e.ci95);
+    }
+    println!(
+        "  delay = {} samples, theta_bias = {:.5} ± {:.1e} rad",
+        id.delay_samples, id.theta_bias.value, id.theta_bias.ci95
+    );
+    let q = &id.fit.estimation;
+    println!(
+        "  fit (NRMSE): multi-step x {:.2e}, theta {:.2e}; one-step x {:.2e}, theta {:.2e}",
+        q.multi_step.x, q.multi_step.theta, q.one_step.x, q.one_step.theta
+    );
+    if let Some(v) = &id.fit.validation {
+        println!(
+            "  validation (NRMSE): multi-step x {:.2e}, theta {:.2e}; one-step x {:.2e}, theta {:.2e}",
+            v.multi_step.x, v.multi_step.theta, v.one_step.x, v.one_step.theta
+        );
+    }
+    for n in &id.params.notes {
+        println!("  note: {n}");
+    }
+}
+
+/// The blocks to paste into a scenario.
+fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> String {
+    let pi = twip_core::Pi(id.pi);
+    let p = &id.params;
+    let physical = [p.wheel_inertia, p.body_mass, p.body_inertia, p.com_distance]
+        .iter()
+        .all(|v| v.is_some_and(|v| v > 0.0))
+        && p.wheel_mass.is_some();
+    let params = if physical {
+        twip_core::Params {
+            wheel_mass: p.wheel_mass.unwrap_or_default(),
+            wheel_inertia: p.wheel_inertia.unwrap_or_default(),
+            body_mass: p.body_mass.unwrap_or_default(),
+            body_inertia: p.body_inertia.unwrap_or_default(),
+            com_distance: p.com_distance.unwrap_or_default(),
+            wheel_radius: a.wheel_radius,
+            gravity: id.pi4_over_pi2,
+        }
+    } else {
+        pi.equivalent_params(a.wheel_radius).unwrap_or_else(twip_core::Params::paper)
+    };
+    let mut s = String::new();
+    let _ = writeln!(s, "# Identified by `{}` from {}", crate::output::command_line(), a.log.display());
+    let _ = writeln!(
+        s,
+        "# pi = [{}] (95 % ± [{}])",
+        id.pi.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(", "),
+        id.pi_ci95.iter().map(|v| format!("{v:.1e}")).collect::<Vec<_>>().join(", ")
+    );
+    if !physical {
+        let _ = writeln!(
+            s,
+            "# The masses were not all given, so these are AN equivalent robot: the same pi and r, hence the\n# same motion and the same controllers; the individual masses and inertias are not the robot's.\n# gravity = pi4/pi2."
+        );
+    }
+    for (section, with_gravity) in [("plant", true), ("controller.nominal", false)] {
+        let _ = writeln!(s, "\n[{section}]");
+        for (name, v) in twip_core::params::PARAM_NAMES.iter().zip(params.to_array()) {
+            if *name == "gravity" && !with_gravity {
+                continue;
+            }
+            let _ = writeln!(s, "{name} = {v:?}");
+        }
+    }
+    let f = &id.friction;
+    let _ = writeln!(s, "\n[friction]");
+    for (n, e) in [
+        ("wheel_viscous", f.wheel_viscous),
+        ("wheel_coulomb", f.wheel_coulomb),
+        ("bearing_viscous", f.bearing_viscous),
+        ("bearing_coulomb", f.bearing_coulomb),
+    ] {
+        let _ = writeln!(s, "{n} = {:?}   # ± {:.1e} (95 %)", e.value.max(0.0), e.ci95);
+    }
+    let _ = writeln!(s, "smoothing = {:?}", f.smoothing);
+    let _ = writeln!(s, "\n[sensors]");
+    let _ = writeln!(s, "delay = {}   # control samples, measurement to actuation", id.delay_samples);
+    let _ = writeln!(s, "bias = {{ theta = {:?} }}   # rad, the tilt estimate's offset", id.theta_bias.value);
+    s
+}
