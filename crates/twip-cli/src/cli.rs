@@ -111,6 +111,22 @@ pub struct ScenarioArgs {
     /// `--set controller.kind=fuzzy`; repeatable. The value is TOML (a bare word is a string).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
+    /// Apply every key of a TOML file as an override before the `--set`s, e.g. the
+    /// `identified.toml` of `twip identify`; repeatable.
+    #[arg(long = "set-from", value_name = "FILE.toml")]
+    pub set_from: Vec<PathBuf>,
+}
+
+impl ScenarioArgs {
+    /// The overrides in the order they apply: each `--set-from` file's keys, then the `--set`s.
+    pub fn overrides(&self) -> anyhow::Result<Vec<String>> {
+        let mut out = Vec::new();
+        for f in &self.set_from {
+            out.extend(crate::commands::set_from::overrides(f)?);
+        }
+        out.extend(self.set.iter().cloned());
+        Ok(out)
+    }
 }
 
 /// `--force`: for every command that writes an output folder.

@@ -160,9 +160,10 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// The names of the files twip writes into an output folder (the folder's own files, which a new
 /// run replaces).
-const OWN_FILES: [&str; 21] = [
+const OWN_FILES: [&str; 22] = [
     "trajectory.csv",
     "identified.json",
+    "belief.toml",
     "identified.toml",
     "fit.png",
     "fit.svg",

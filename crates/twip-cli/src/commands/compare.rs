@@ -175,7 +175,7 @@ pub fn markdown(ranked: &[&Summary]) -> String {
 
 /// `twip compare`.
 pub fn run(a: CompareArgs) -> Result<()> {
-    let set = &a.scenario_args.set;
+    let set = &a.scenario_args.overrides()?;
     // The file as written must be a valid scenario (errors carry its own lines and keys); the
     // overrides are for the compared kinds, so they are checked per kind below.
     let own_kind = Scenario::from_file(&a.scenario, &[])?.controller.kind();

@@ -105,7 +105,9 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
     let stage = out.path();
     let json = serde_json::to_string_pretty(&id)? + "\n";
     write_atomic(&stage.join("identified.json"), json.as_bytes())?;
-    write_atomic(&stage.join("identified.toml"), toml_blocks(&id, &a).as_bytes())?;
+    let blocks = toml_blocks(&id, &a);
+    write_atomic(&stage.join("identified.toml"), blocks.identified.as_bytes())?;
+    write_atomic(&stage.join("belief.toml"), blocks.belief.as_bytes())?;
     let (_, pred) = id.predict(&log).map_err(|e| BadInput(format!("{}: {e}", a.log.display())))?;
     let series = FitSeries {
         t: &log.t,
@@ -135,7 +137,10 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
     }
     out.commit().context("writing the results")?;
     print_result(&id, elapsed);
-    println!("wrote {}: identified.json, identified.toml", dir.display());
+    println!(
+        "wrote {}: identified.json, identified.toml (the identified robot), belief.toml (its [controller.nominal] alone)",
+        dir.display()
+    );
     for p in shown {
         println!("  {}", p.display());
     }
@@ -177,8 +182,16 @@ fn print_result(id: &Identified, elapsed: f64) {
     }
 }
 
+/// `identified.toml` (the identified robot: `[plant]`, `[friction]`, `[sensors]` and the same
+/// parameters as `[controller.nominal]`) and `belief.toml` (`[controller.nominal]` alone, for a
+/// controller on the real robot).
+struct Blocks {
+    identified: String,
+    belief: String,
+}
+
 /// The blocks to paste into a scenario.
-fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> String {
+fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> Blocks {
     let pi = twip_core::Pi(id.pi);
     let p = &id.params;
     let physical = [p.wheel_inertia, p.body_mass, p.body_inertia, p.com_distance]
@@ -212,15 +225,18 @@ fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> String {
             "# The masses were not all given, so these are AN equivalent robot: the same pi and r, hence the\n# same motion and the same controllers; the individual masses and inertias are not the robot's.\n# gravity = pi4/pi2."
         );
     }
-    for (section, with_gravity) in [("plant", true), ("controller.nominal", false)] {
-        let _ = writeln!(s, "\n[{section}]");
-        for (name, v) in twip_core::params::PARAM_NAMES.iter().zip(params.to_array()) {
-            if *name == "gravity" && !with_gravity {
-                continue;
+    let section = |name: &str, with_gravity: bool| {
+        let mut b = format!("\n[{name}]\n");
+        for (key, v) in twip_core::params::PARAM_NAMES.iter().zip(params.to_array()) {
+            if *key != "gravity" || with_gravity {
+                let _ = writeln!(b, "{key} = {v:?}");
             }
-            let _ = writeln!(s, "{name} = {v:?}");
         }
-    }
+        b
+    };
+    let header = s.clone();
+    s.push_str(&section("plant", true));
+    s.push_str(&section("controller.nominal", false));
     let f = &id.friction;
     let _ = writeln!(s, "\n[friction]");
     for (n, e) in [
@@ -235,5 +251,8 @@ fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> String {
     let _ = writeln!(s, "\n[sensors]");
     let _ = writeln!(s, "delay = {}   # control samples, measurement to actuation", id.delay_samples);
     let _ = writeln!(s, "bias = {{ theta = {:?} }}   # rad, the tilt estimate's offset", id.theta_bias.value);
-    s
+    let belief = header
+        + "# The controller's belief alone: `twip simulate ROBOT.toml --set-from belief.toml`.\n"
+        + &section("controller.nominal", false);
+    Blocks { identified: s, belief }
 }

@@ -9,7 +9,7 @@ use twip_core::{Model, linearize};
 
 /// `twip linearize`.
 pub fn run(a: LinearizeArgs) -> Result<()> {
-    let sc = load(a.scenario.as_deref(), &a.scenario_args.set)?;
+    let sc = load(a.scenario.as_deref(), &a.scenario_args.overrides()?)?;
     let model = Model::try_new(sc.params).map_err(|e| BadInput(e.to_string()))?;
     let lin = linearize(&model);
     let eig: Vec<[f64; 2]> = lin.eigenvalues().iter().map(|&(re, im)| [re, im]).collect();

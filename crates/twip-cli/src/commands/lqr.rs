@@ -54,7 +54,7 @@ Examples:
 pub fn run(a: LqrArgs) -> anyhow::Result<()> {
     // The belief as kind "lqr" would see it: the file's [controller.nominal], other controller
     // keys dropped (they belong to the file's own kind).
-    let set = &a.scenario_args.set;
+    let set = &a.scenario_args.overrides()?;
     let sc = match &a.scenario {
         Some(p) => {
             // The file as written must be valid (errors carry its lines); --set is for kind "lqr".

@@ -13,6 +13,7 @@ pub mod merge;
 mod outcome;
 mod report;
 pub mod roa;
+pub mod set_from;
 mod simulate;
 mod study_plots;
 pub mod sweep;

@@ -99,7 +99,7 @@ pub fn run(a: RoaArgs) -> Result<()> {
     let spec = RoaSpec {
         text: read_scenario(&a.scenario)?,
         origin: a.scenario.display().to_string(),
-        overrides: a.scenario_args.set.clone(),
+        overrides: a.scenario_args.overrides()?,
         controllers,
         theta0,
         theta_dot0,

@@ -30,7 +30,7 @@ pub fn default_run() -> Result<()> {
 
 /// `twip simulate`.
 pub fn run(a: SimulateArgs) -> Result<()> {
-    let sc = load(Some(&a.scenario), &a.scenario_args.set)?;
+    let sc = load(Some(&a.scenario), &a.scenario_args.overrides()?)?;
     if a.record_every == 0 {
         return Err(BadInput("--record-every must be 1 or more (1 keeps every control sample)".into()).into());
     }

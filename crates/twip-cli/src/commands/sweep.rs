@@ -157,7 +157,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let spec = SweepSpec {
         text,
         origin: a.scenario.display().to_string(),
-        overrides: a.scenario_args.set.clone(),
+        overrides: a.scenario_args.overrides()?,
         vary,
         runs: a.runs,
         seed: a.seed,
