@@ -26,7 +26,8 @@ fn rms_spread(v: &[f64]) -> f64 {
 /// Before the fit: the command and the tilt must move, the tilt clearly above its noise.
 pub(crate) fn check_signals(prep: &Prepared) -> Result<(), IdentError> {
     let tau = rms_spread(&prep.log.tau);
-    if !(tau > 0.0) {
+    let tau_max = prep.log.tau.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(tau > 1e-9 * tau_max) || tau == 0.0 {
         return Err(IdentError::TooLittleExcitation(
             "tau is constant: the commanded torque must vary (closed loop with an excitation: see `twip excite`)".into(),
         ));

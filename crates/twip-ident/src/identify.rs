@@ -48,7 +48,8 @@ impl Options {
         }
     }
 
-    fn validate(&self) -> Result<(), IdentError> {
+    /// Checks every setting (finite, positive, the wheels lighter than the robot).
+    pub fn validate(&self) -> Result<(), IdentError> {
         let positive = |name, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())

@@ -43,7 +43,7 @@ pub struct IdentifyArgs {
     /// The experiment log (CSV).
     pub log: PathBuf,
     /// Wheel radius [m] (measure it: it sets the scale of x).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub wheel_radius: f64,
     /// The robot's total weighed mass [kg]: makes wheel_inertia identifiable.
     #[arg(long, value_name = "KG")]
@@ -70,8 +70,8 @@ pub struct IdentifyArgs {
 }
 
 fn read_log(path: &Path) -> Result<ExperimentLog> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the log", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput(format!("{}: cannot read the log: {e}", path.display())))?;
     ExperimentLog::parse(&text).map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
 }
 
@@ -82,6 +82,7 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
     o.wheel_mass = a.wheel_mass;
     o.max_delay = a.max_delay;
     o.window = a.window;
+    o.validate().map_err(|e| BadInput(e.to_string()))?;
     let log = read_log(&a.log)?;
     let validation = a.validate.as_deref().map(read_log).transpose()?;
     let dir = a.out.clone().unwrap_or_else(|| {

@@ -7,6 +7,7 @@ mod common;
 mod compare;
 mod fuzz_scenarios;
 mod fuzzy_cli;
+mod identify;
 mod interrupt;
 mod plots;
 mod report_browser;
