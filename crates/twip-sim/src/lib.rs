@@ -12,6 +12,7 @@
 
 pub mod batch;
 pub mod effects;
+pub mod excitation;
 pub mod kinds;
 pub mod lyapunov;
 pub mod metrics;

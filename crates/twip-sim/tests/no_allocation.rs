@@ -54,7 +54,7 @@ fn allocations_with(file: &str, duration: f64, record: bool, sets: &[&str]) -> u
 #[test]
 fn a_run_allocates_only_while_setting_up() {
     // Fig. 4 and the effect scenarios whose models keep per-run state (drawn wind, sensor noise,
-    // delay lines, the motor), with and without recording: 2 s and 20 s runs make the same
+    // delay lines, the motor, an excitation's table), with and without recording: 2 s and 20 s runs make the same
     // number of allocations, so none is made per sample.
     for file in [
         "fig4.toml",
@@ -62,6 +62,7 @@ fn a_run_allocates_only_while_setting_up() {
         "effect-sensors.toml",
         "effect-actuator.toml",
         "effect-payload.toml",
+        "excite-paper.toml",
     ] {
         for record in [false, true] {
             let short = allocations(file, 2.0, record);

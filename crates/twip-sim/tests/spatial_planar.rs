@@ -31,6 +31,9 @@ fn every_planar_scenario_is_reproduced_by_the_spatial_plant() {
         if planar.spatial.is_some() {
             continue; // a spatial scenario already (turn-*.toml): there is no planar run to reproduce
         }
+        if planar.excitation.is_some() {
+            continue; // an identification experiment (excite-*.toml): `[excitation]` is planar only
+        }
         let spatial = match Scenario::from_file(&path, &["plant.model=\"spatial\"".to_string()]) {
             Ok(s) => s,
             Err(e) => panic!("{}: {e}", path.display()),

@@ -9,7 +9,7 @@ pub fn line_of(text: &str, key: &str) -> Option<usize> {
     let mut found = None;
     for part in key.split('.') {
         let (name, index) = super::overrides::split_index(part).ok()?;
-        let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name)?;
+        let Some((_, v)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name) else { break };
         found = Some(v.span().start);
         let v = match (v.get_ref(), index) {
             (DeValue::Array(items), Some(i)) => {

@@ -9,6 +9,7 @@
 pub mod edit;
 mod effects;
 mod error;
+mod excitation;
 mod for_kind;
 mod locate;
 pub mod overrides;
@@ -75,6 +76,8 @@ pub struct Scenario {
     pub effects: crate::effects::Effects,
     /// The spatial robot's settings, with `[plant] model = "spatial"` (`None`: the planar model).
     pub spatial: Option<crate::spatial::SpatialScenario>,
+    /// `[excitation]`: what an identification experiment adds to the torque and the setpoint.
+    pub excitation: Option<crate::excitation::Excitation>,
     /// Seed of every random effect (wind gusts, sensor noise): top-level key `seed`.
     pub seed: u64,
     /// Which stream of the seed's generator this run draws from (a Monte Carlo sweep sets run
@@ -218,6 +221,33 @@ impl Scenario {
     pub fn file_value(&self, key: &str) -> Option<&toml::Value> {
         let path: Vec<String> = key.split('.').map(str::to_string).collect();
         edit::get_path(&self.source.doc, &path)
+    }
+
+    /// The scenario's table as run: the file's document with the `--set` overrides and edits
+    /// applied (what `twip excite` rewrites into its experiment).
+    #[must_use]
+    pub fn table(&self) -> toml::Table {
+        let mut table = (*self.source.doc).clone();
+        for e in &self.source.edits {
+            // Each edit was applied to this document when the scenario was validated.
+            let _ = edit::set_path(&mut table, &e.path, e.value.clone());
+        }
+        table
+    }
+
+    /// An error about `key` of this scenario, located on its line in the scenario's text.
+    #[must_use]
+    pub fn error_at(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        ScenarioError {
+            line: locate::line_of(&self.text, key),
+            ..ScenarioError::at_key(&self.origin, key, message)
+        }
+    }
+
+    /// The excitation table of one run of this scenario (`None` without `[excitation]`).
+    #[must_use]
+    pub fn excitation_table(&self) -> Option<crate::excitation::ExcitationTable> {
+        self.excitation.map(|e| e.table(self.sim.control_period, self.sim.samples()))
     }
 
     /// For the fully actuated twin under the robust law: the Lyapunov monitor (true inertia).

@@ -36,6 +36,8 @@ pub struct ScenarioSpec {
     pub heading: Option<HeadingSpec>,
     /// `[path]`: the plane path a spatial run follows.
     pub path: Option<PathSpec>,
+    /// `[excitation]`: the identification experiment's excitation (planar model).
+    pub excitation: Option<ExcitationSpec>,
 }
 
 /// `[plant]` (and `[controller.nominal]`): the seven physical parameters.
@@ -370,4 +372,62 @@ pub struct PathSpec {
     pub heading_bandwidth: Option<f64>,
     /// Half-width of the projection's search window \[m\].
     pub window: Option<f64>,
+}
+
+/// `[excitation]`: signals added to the torque command and the position setpoint.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExcitationSpec {
+    /// When the excitation begins \[s\].
+    pub start: Option<f64>,
+    /// When it ends \[s\].
+    pub end: Option<f64>,
+    /// Seed of the PRBS (a non-negative integer).
+    pub seed: Option<i64>,
+    /// `[excitation.prbs]`.
+    pub prbs: Option<PrbsSpec>,
+    /// `[excitation.multisine]`.
+    pub multisine: Option<MultisineSpec>,
+    /// `[excitation.moves]`.
+    pub moves: Option<MovesSpec>,
+}
+
+/// `[excitation.prbs]`: a maximum-length binary sequence on the torque.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PrbsSpec {
+    /// ±amplitude \[N·m\].
+    pub amplitude: Option<f64>,
+    /// How long each bit is held \[s\].
+    pub hold: Option<f64>,
+    /// The shift register's order (the period is `2^order − 1` bits).
+    pub order: Option<i64>,
+}
+
+/// `[excitation.multisine]`: a sum of cosines on the torque.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MultisineSpec {
+    /// The peak of the sum \[N·m\].
+    pub amplitude: Option<f64>,
+    /// The lowest line \[Hz\].
+    pub f_min: Option<f64>,
+    /// The highest line \[Hz\].
+    pub f_max: Option<f64>,
+    /// The number of lines.
+    pub count: Option<i64>,
+    /// `"log"` (default) or `"linear"`.
+    pub spacing: Option<String>,
+}
+
+/// `[excitation.moves]`: position setpoint steps.
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MovesSpec {
+    /// How far either side of the reference \[m\].
+    pub amplitude: Option<f64>,
+    /// From one move to the same side again \[s\].
+    pub period: Option<f64>,
+    /// How long each move takes \[s\].
+    pub transition: Option<f64>,
 }

@@ -257,12 +257,20 @@ pub(super) fn validate(
         nominal_spec.as_ref(),
         &effects.events,
     )?;
-    let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     let seed = match spec.seed {
         None => 0,
         Some(v) if v >= 0 => v as u64,
         Some(v) => return Err(ctx.err("seed", format!("must be a non-negative integer (got {v})"))),
     };
+    let around = super::excitation::Around {
+        sim: &sim,
+        seed,
+        spatial: spatial.is_some(),
+        fully_actuated: actuation == Actuation::FullyActuated,
+        open_loop: controller.open_loop_signal().is_some(),
+    };
+    let excitation = super::excitation::excitation(ctx, spec.excitation.as_ref(), &around)?;
+    let name = spec.name.unwrap_or_else(|| ctx.origin.to_string());
     Ok(Scenario {
         name,
         origin: ctx.origin.to_string(),
@@ -276,6 +284,7 @@ pub(super) fn validate(
         controller,
         effects,
         spatial,
+        excitation,
         seed,
         noise_stream: 0,
         notes: ctx.notes.take(),

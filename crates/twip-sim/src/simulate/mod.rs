@@ -15,6 +15,7 @@ pub(crate) use stepper::{Sample, Stepper};
 
 use crate::effects::sensors::SensorState;
 use crate::effects::{Actuator, Event, NoiseSource, generator};
+use crate::excitation::ExcitationTable;
 use crate::kinds::{Built, SimController};
 use crate::lyapunov::LyapunovMonitor;
 use crate::metrics::Summary;
@@ -129,22 +130,31 @@ pub struct Setup<'a> {
     pub actuator: Actuator,
     /// What the controller sees (noise, IMU, encoder, delay), with its noise generator.
     pub sensors: SensorState,
-    /// `true` when the sensors are not ideal (adds `x_meas, theta_meas` columns).
+    /// `true` when the sensors are not ideal (adds the [`MEASUREMENT_COLUMNS`]).
     pub log_measurement: bool,
     /// Parameter changes, sorted by time.
     pub events: &'a [Event],
+    /// What an identification experiment adds to the torque command and the setpoint (adds the
+    /// column `tau_excitation`).
+    pub excitation: Option<ExcitationTable>,
 }
 
 /// The fixed leading columns of `trajectory.csv`.
 pub const BASE_COLUMNS: [&str; 8] = ["t", "x", "theta", "x_dot", "theta_dot", "tau", "x_ref", "theta_ref"];
+
+/// What the controller measured, logged when the sensors are not ideal: the position, the tilt
+/// and the gyro's tilt rate it saw.
+pub const MEASUREMENT_COLUMNS: [&str; 3] = ["x_meas", "theta_meas", "theta_dot_meas"];
 
 /// Runs `controller` on `setup`; `record` keeps one trajectory row per control sample.
 ///
 /// At each sample: the sensors measure the true state, the controller computes a command, the
 /// delay line and the actuator limits act on it, and the result is held while the integrator
 /// advances the plant (applying any parameter event at the first step starting at or after its
-/// time). The `tau` column is the command actually held (after delay and limits); `tau_cmd` is the
-/// controller's own output when they differ.
+/// time). An excitation's torque is added to the controller's output before the delay and the
+/// limits, its moves to the setpoint the controller sees (`x_ref`). The `tau` column is the
+/// command actually held (after delay and limits); `tau_cmd` is the command issued (the
+/// controller's output plus the excitation's torque, `tau_excitation`) when they differ.
 pub fn simulate<C: SimController>(
     setup: Setup<'_>,
     controller: &mut C,
@@ -188,6 +198,7 @@ pub(crate) fn setup_of(sc: &Scenario) -> Setup<'_> {
         log_measurement: !sc.effects.sensors.is_ideal(),
         sensors,
         events: &sc.effects.events,
+        excitation: sc.excitation_table(),
     }
 }
 

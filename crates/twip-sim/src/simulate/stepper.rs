@@ -1,7 +1,7 @@
 //! One run in progress: the sampled-data loop of [`simulate`](super::simulate), a control period
 //! at a time.
 
-use super::{BASE_COLUMNS, Run, Setup, SimError};
+use super::{BASE_COLUMNS, MEASUREMENT_COLUMNS, Run, Setup, SimError};
 use crate::batch::BarePlant;
 use crate::effects::Event;
 use crate::effects::sensors::SensorState;
@@ -84,12 +84,12 @@ impl<'a, 'c, C: SimController> Stepper<'a, 'c, C> {
         let names = controller.signal_names();
         let lyap_cols: &[&str] = if setup.lyapunov.is_some() { &lyapunov::COLUMNS } else { &[] };
         let log_tau_cmd = !setup.actuator.is_ideal() || sensors_delay(&setup.sensors);
+        let measured: &[&str] = if setup.log_measurement { &MEASUREMENT_COLUMNS } else { &[] };
         let extra: Vec<&str> = log_tau_cmd
             .then_some("tau_cmd")
             .into_iter()
-            .chain(
-                if setup.log_measurement { ["x_meas", "theta_meas"].as_slice() } else { &[] }.iter().copied(),
-            )
+            .chain(setup.excitation.is_some().then_some("tau_excitation"))
+            .chain(measured.iter().copied())
             .collect();
         let mut trajectory = record.then(|| {
             Trajectory::new(
@@ -151,7 +151,10 @@ impl<'a, 'c, C: SimController> Stepper<'a, 'c, C> {
         let setup = &mut self.setup;
         let cp = setup.config.control_period;
         let (t, s) = (self.time, self.state);
-        let sp = setup.reference.at(t);
+        let sp = match &setup.excitation {
+            None => setup.reference.at(t),
+            Some(e) => e.setpoint(t, setup.reference.at(t)),
+        };
         let measured = if self.ideal_sensors {
             s
         } else {
@@ -173,22 +176,31 @@ impl<'a, 'c, C: SimController> Stepper<'a, 'c, C> {
         self.controller.control(self.time, self.setup.config.control_period, measured, sp)
     }
 
-    /// The rest of a sample once the controller answered `tau_cmd` to `measured` and `sp`:
-    /// delay, limits, metrics, the trajectory row, the held command.
+    /// The rest of a sample once the controller answered `tau_control` to `measured` and `sp`:
+    /// the excitation's torque, delay, limits, metrics, the trajectory row, the held command.
     #[inline]
     pub(crate) fn command(
         &mut self,
         sp: &Setpoint<f64>,
         measured: &State<f64>,
-        tau_cmd: f64,
+        tau_control: f64,
     ) -> Result<Sample, SimError> {
         let setup = &mut self.setup;
         let cp = setup.config.control_period;
         let (t, s) = (self.time, self.state);
         let sp = *sp;
-        if !tau_cmd.is_finite() {
+        if !tau_control.is_finite() {
             return Err(SimError::NonFiniteCommand { t });
         }
+        // The command issued: the controller's, plus the excitation's torque (added only when
+        // there is one, so that runs without keep their exact arithmetic).
+        let (tau_cmd, tau_excitation) = match &setup.excitation {
+            None => (tau_control, 0.0),
+            Some(e) => {
+                let x = e.torque(self.sample_index);
+                (tau_control + x, x)
+            }
+        };
         let tau = setup.actuator.limit(setup.sensors.delay(tau_cmd), self.previous_torque, cp);
         self.previous_torque = tau;
         let outcome = match self.fall_time {
@@ -216,9 +228,12 @@ impl<'a, 'c, C: SimController> Stepper<'a, 'c, C> {
                 row[j] = tau_cmd;
                 j += 1;
             }
+            if setup.excitation.is_some() {
+                row[j] = tau_excitation;
+                j += 1;
+            }
             if setup.log_measurement {
-                row[j] = measured.x;
-                row[j + 1] = measured.theta;
+                row[j..j + 3].copy_from_slice(&[measured.x, measured.theta, measured.theta_dot]);
             }
             self.controller.signals(&mut row[self.first_signal_column..self.first_lyapunov_column]);
             if let Some(mon) = &setup.lyapunov {

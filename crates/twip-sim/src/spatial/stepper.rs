@@ -10,7 +10,7 @@ use crate::effects::sensors::SensorState;
 use crate::kinds::SimController;
 use crate::metrics::Metrics;
 use crate::signal::TorqueSignal;
-use crate::simulate::{BASE_COLUMNS, Run, SimConfig, SimError};
+use crate::simulate::{BASE_COLUMNS, MEASUREMENT_COLUMNS, Run, SimConfig, SimError};
 use crate::trajectory::Trajectory;
 use std::collections::VecDeque;
 use twip_core::control::heading::{HeadingController, HeadingLaw};
@@ -82,7 +82,7 @@ pub(crate) fn simulate_spatial<C: SimController>(
         columns.extend(["tau_cmd", "delta_tau_cmd"].map(String::from));
     }
     if setup.log_measurement {
-        columns.extend(["x_meas", "theta_meas"].map(String::from));
+        columns.extend(MEASUREMENT_COLUMNS.map(String::from));
     }
     columns.extend(names.iter().map(|s| s.to_string()));
     columns.extend(heading_names.iter().map(|s| s.to_string()));
@@ -194,6 +194,7 @@ pub(crate) fn simulate_spatial<C: SimController>(
             if setup.log_measurement {
                 put(measured_planar.x);
                 put(measured_planar.theta);
+                put(measured_planar.theta_dot);
             }
             let split = first_signal + names.len();
             controller.signals(&mut row[first_signal..split]);
