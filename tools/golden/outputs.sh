@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Golden outputs: runs a `twip` binary over every shipped scenario, the comparisons, Monte Carlo
-# sweeps (plant, initial-condition, effect and controller keys varied) and a region of attraction,
+# sweeps (plant, initial-condition, effect and controller keys varied), a region of attraction and
+# two identification experiments (`twip excite`),
 # and prints one `sha256  path` line per result file (CSV, JSON, TOML, Markdown tables). Two builds
 # produce the same results when their manifests are equal:
 #
@@ -61,6 +62,9 @@ run sweep scenarios/study-montecarlo-paper.toml --runs 200 --seed 1 "${vary5[@]}
 run roa scenarios/study-roa.toml --theta0=-1.2:1.2:9 --theta-dot0=-6:6:7 --no-plots \
   --controllers adaptive_robust_fuzzy,fuzzy,robust,slotine_li,lqr,dlqr,pole_placement,pid,pd_fuzzy,feedback_linearization,takagi_sugeno \
   --out "$out/roa"
+
+run excite scenarios/excite-paper.toml --out "$out/excite/paper"
+run excite scenarios/fig4.toml --duration 20 --tilt-bound 0.05 --signals prbs,moves --out "$out/excite/fig4"
 
 cd "$out"
 echo "# results"

@@ -29,6 +29,8 @@ EXAMPLES (from the repository root, where scenarios/ is):
       --vary 'plant.body_mass=pct(30)' --out out/mc
   twip roa scenarios/study-roa.toml --theta0 -0.8:0.8:33 --theta-dot0 -4:4:33 --out out/roa
   twip lqr --q 10,10,1,0.1 --r 10
+  twip excite scenarios/excite-paper.toml --out out/excite
+                                          an identification experiment: scenario, log, excitation table
   printf '0.25,0\\n0.75,0.3\\n' | twip fuzzy eval
   twip fuzzy surface --plot out/surface.png
   twip controllers pid                    a controller kind's keys and their defaults
@@ -98,6 +100,13 @@ pub enum Command {
     /// Example: twip lqr --q 10,10,1,0.1 --r 10 --json
     #[command(after_long_help = crate::commands::lqr::AFTER_HELP)]
     Lqr(crate::commands::lqr::LqrArgs),
+    /// The identification experiment to run on the robot: an LQR on the rough guess, a PRBS,
+    /// multisine and position moves sized so the tilt stays within a bound, rehearsed in
+    /// simulation; writes the scenario, the log, and the excitation table for the firmware.
+    ///
+    /// Example: twip excite scenarios/excite-paper.toml --out out/excite --tilt-bound 0.1
+    #[command(after_long_help = crate::commands::excite::AFTER_HELP)]
+    Excite(crate::commands::excite::ExciteArgs),
     /// One self-contained HTML page for a run, comparison or sweep directory.
     ///
     /// Example: twip report out/fig4 (writes out/fig4/report.html)

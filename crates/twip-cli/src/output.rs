@@ -160,7 +160,7 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// The names of the files twip writes into an output folder (the folder's own files, which a new
 /// run replaces).
-const OWN_FILES: [&str; 22] = [
+const OWN_FILES: [&str; 25] = [
     "trajectory.csv",
     "identified.json",
     "belief.toml",
@@ -169,6 +169,9 @@ const OWN_FILES: [&str; 22] = [
     "fit.svg",
     "residuals.png",
     "residuals.svg",
+    "log.csv",
+    "excitation.csv",
+    "excitation.txt",
     "summary.json",
     "scenario.toml",
     "response.png",

@@ -4,6 +4,7 @@
 mod animate;
 pub mod compare;
 pub mod controllers;
+pub mod excite;
 mod figures;
 mod fuzzy;
 pub mod identify;
@@ -43,6 +44,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Lqr(a)) => lqr::run(a),
         Some(Command::Controllers(a)) => controllers::run(a),
         Some(Command::Identify(a)) => identify::run(a),
+        Some(Command::Excite(a)) => excite::run(a),
     }
 }
 

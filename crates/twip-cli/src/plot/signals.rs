@@ -165,6 +165,14 @@ pub const GROUPS: &[Group] = &[
         unit: NONE,
         what: "normalized rule weights (0 to 1, sum 1)",
     },
+    // An identification experiment's torque ([excitation], any closed-loop kind).
+    one(
+        &[],
+        &[("tau_excitation", "τ_exc")],
+        "τ_exc",
+        "N·m",
+        "excitation torque added to the controller's command (PRBS + multisine)",
+    ),
     // The Lyapunov monitor's columns (any kind, `[lyapunov]` in the scenario).
     one(&[], &[("V", "V")], "V", "J", "Lyapunov function V"),
     Group {

@@ -5,6 +5,7 @@ mod cli;
 mod cluster;
 mod common;
 mod compare;
+mod excite;
 mod fuzz_scenarios;
 mod fuzzy_cli;
 mod identify;
