@@ -277,7 +277,7 @@ fn summary_text(exp: &Experiment, run: &Run, rehearsals: u32, dir: &Path) -> Str
     if let Some(m) = ex.moves {
         let _ = writeln!(
             s,
-            "moves:        ±{} m about the start, every {} s (period {} s), minimum-jerk over {} s",
+            "moves:        ±{} m about the reference, every {} s (period {} s), minimum-jerk over {} s",
             m.amplitude,
             0.5 * m.period,
             m.period,
