@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use twip_core::Params;
-use twip_ident::ExperimentLog;
+use twip_ident::{ExperimentLog, LogError};
 use twip_sim::{Scenario, run_scenario};
 
 /// A robot and its experiment.
@@ -57,16 +57,46 @@ pub fn robots() -> [Robot; 3] {
     ]
 }
 
+/// How an experiment departs from the one `robots()` describes: each signal's amplitude scaled
+/// (the moves' period kept) and the seed of the noise and of the PRBS.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variant {
+    /// Factor on the PRBS amplitude.
+    pub prbs: f64,
+    /// Factor on the multisine amplitude.
+    pub multisine: f64,
+    /// Factor on the moves' amplitude.
+    pub moves: f64,
+    /// The scenario's `seed`.
+    pub seed: u64,
+}
+
+impl Variant {
+    /// The experiment as `robots()` describes it (seed 3).
+    pub const BASE: Variant = Variant { prbs: 1.0, multisine: 1.0, moves: 1.0, seed: 3 };
+
+    /// All three signals scaled by `s`, with `seed`.
+    pub fn scaled(s: f64, seed: u64) -> Self {
+        Variant { prbs: s, multisine: s, moves: s, seed }
+    }
+}
+
 /// The scenario of `r`'s experiment, `duration` seconds long.
 pub fn scenario(r: &Robot, duration: f64) -> String {
+    scenario_with(r, duration, Variant::BASE)
+}
+
+/// The scenario of `r`'s experiment, `duration` seconds long, varied by `v`.
+pub fn scenario_with(r: &Robot, duration: f64, v: Variant) -> String {
     let p = r.params;
     let [wv, wc, bv, bc] = r.friction;
     let [prbs, sine, moves, period] = r.excitation;
+    let (prbs, sine, moves, seed) = (v.prbs * prbs, v.multisine * sine, v.moves * moves, v.seed);
     // The belief: masses and inertias off by +20..25 %, the centre of mass by -20 %.
     format!(
         r#"
 name = "identification experiment, {name}"
-seed = 3
+seed = {seed}
 [simulation]
 duration = {duration}
 control_period = 0.005
@@ -125,8 +155,34 @@ period = {period}
 
 /// Runs `r`'s experiment; the log and the largest true tilt.
 pub fn log(r: &Robot, duration: f64) -> (ExperimentLog, f64) {
-    let sc = Scenario::from_toml_str(&scenario(r, duration), r.name, &[]).unwrap();
-    let run = run_scenario(&sc, true).unwrap();
+    try_log(r, duration, Variant::BASE).unwrap_or_else(|e| panic!("{}: {e}", r.name))
+}
+
+/// Why a run gave no log to identify from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NoLog {
+    /// The robot fell (in the simulation or by the log's tilt check) or the run failed.
+    Fell(String),
+    /// The log was rejected for another reason (e.g. too short).
+    Rejected(String),
+}
+
+impl std::fmt::Display for NoLog {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoLog::Fell(m) | NoLog::Rejected(m) => f.write_str(m),
+        }
+    }
+}
+
+/// Runs `r`'s experiment varied by `v`; the log and the largest true tilt, or why there is none.
+pub fn try_log(r: &Robot, duration: f64, v: Variant) -> Result<(ExperimentLog, f64), NoLog> {
+    let sc = Scenario::from_toml_str(&scenario_with(r, duration, v), r.name, &[]).unwrap();
+    let run = run_scenario(&sc, true).map_err(|e| NoLog::Fell(format!("the run failed: {e}")))?;
+    if run.summary.fell {
+        let t = run.summary.fall_time.unwrap_or(f64::NAN);
+        return Err(NoLog::Fell(format!("the robot fell at t = {t:.3} s")));
+    }
     let tr = run.trajectory.as_ref().unwrap();
     let col = |n: &str| tr.column(n).unwrap_or_else(|| panic!("no column {n}"));
     let max_theta = col("theta").iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -137,6 +193,9 @@ pub fn log(r: &Robot, duration: f64) -> (ExperimentLog, f64) {
         col("tau_cmd"),
         Some(col("theta_dot_meas")),
     )
-    .unwrap();
-    (log, max_theta)
+    .map_err(|e| {
+        let m = format!("the log was rejected (max |theta| {max_theta:.3} rad): {e}");
+        if matches!(e, LogError::Fell { .. }) { NoLog::Fell(m) } else { NoLog::Rejected(m) }
+    })?;
+    Ok((log, max_theta))
 }
