@@ -37,6 +37,9 @@ EXAMPLES:
   twip identify robot.csv --wheel-radius 0.065 --total-mass 1.22 --wheel-mass 0.12 \\
       --validate robot-second-run.csv --out out/my-robot";
 
+/// Below this log duration \[s\] the study of docs/IDENTIFY.md saw wrong delays.
+const SHORT_LOG: f64 = 20.0;
+
 /// `twip identify`.
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
@@ -97,6 +100,11 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
         log.rate(),
         log.duration()
     );
+    if log.duration() < SHORT_LOG {
+        eprintln!(
+            "note: a log shorter than {SHORT_LOG} s may give a wrong delay with intervals that do not show it (docs/IDENTIFY.md, the study); record longer if you can"
+        );
+    }
     let start = std::time::Instant::now();
     let mut id = identify(&log, &o).map_err(|e| BadInput(format!("{}: {e}", a.log.display())))?;
     if let (Some(v), Some(path)) = (&validation, &a.validate) {
