@@ -1,13 +1,13 @@
 //! The whole identification: options, the pipeline and its result.
 
 use crate::error::IdentError;
-use crate::excitation::{check_confidence, check_signals};
 use crate::fit::{FitQuality, fit_quality};
 use crate::log::ExperimentLog;
 use crate::physical::{Physical, physical};
 use crate::prepared::{Prepared, cutoff};
 use crate::refine::{Problem, Solution, windows};
 use crate::regression::least_squares;
+use crate::richness::{check_confidence, check_signals};
 use crate::unknowns::{N_UNKNOWNS, UNKNOWN_NAMES, Unknowns};
 use serde::Serialize;
 

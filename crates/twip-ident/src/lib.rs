@@ -16,7 +16,6 @@
 //! ```
 
 pub mod error;
-pub mod excitation;
 pub mod filter;
 pub mod fit;
 mod identify;
@@ -25,6 +24,7 @@ pub mod physical;
 mod prepared;
 mod refine;
 mod regression;
+pub mod richness;
 pub mod unknowns;
 
 pub use error::{IdentError, LogError};

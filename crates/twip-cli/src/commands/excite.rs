@@ -52,13 +52,13 @@ pub struct ExciteArgs {
     /// Output directory (created if missing; default `out/<scenario file stem>-excite`).
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// The largest |theta| the experiment may reach [rad].
+    /// The largest |theta| the experiment may reach (rad).
     #[arg(long, value_name = "RAD", default_value_t = 0.1, allow_negative_numbers = true)]
     pub tilt_bound: f64,
-    /// The experiment's length [s].
+    /// The experiment's length (s).
     #[arg(long, value_name = "S", default_value_t = 60.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// The control rate [Hz] (the control period is 1 / rate).
+    /// The control rate in Hz (the control period is 1 / rate).
     #[arg(long, value_name = "HZ", default_value_t = 200.0, allow_negative_numbers = true)]
     pub rate: f64,
     /// The signals, comma-separated: prbs, multisine, moves.

@@ -45,23 +45,23 @@ const SHORT_LOG: f64 = 20.0;
 pub struct IdentifyArgs {
     /// The experiment log (CSV).
     pub log: PathBuf,
-    /// Wheel radius [m] (measure it: it sets the scale of x).
+    /// Wheel radius in m (measure it: it sets the scale of x).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub wheel_radius: f64,
-    /// The robot's total weighed mass [kg]: makes wheel_inertia identifiable.
+    /// The robot's total weighed mass (kg): makes wheel_inertia identifiable.
     #[arg(long, value_name = "KG")]
     pub total_mass: Option<f64>,
-    /// The weighed mass of both wheels [kg]: with --total-mass makes body_mass, com_distance and
+    /// The weighed mass of both wheels (kg): with --total-mass makes body_mass, com_distance and
     /// body_inertia identifiable (alone: assuming disc wheels).
     #[arg(long, value_name = "KG")]
     pub wheel_mass: Option<f64>,
     /// A second log of the same robot to validate the model on (fit quality only).
     #[arg(long, value_name = "LOG2.csv")]
     pub validate: Option<PathBuf>,
-    /// Largest actuation delay tried [samples].
+    /// Largest actuation delay tried (samples).
     #[arg(long, value_name = "N", default_value_t = Options::new(1.0).max_delay)]
     pub max_delay: usize,
-    /// Length of the output-error windows [s].
+    /// Length of the output-error windows (s).
     #[arg(long, value_name = "S", default_value_t = Options::new(1.0).window)]
     pub window: f64,
     /// Output directory (default `out/identify-<log file stem>`).

@@ -1,6 +1,7 @@
-//! Is there enough in the log to tell the parameters apart? Checked twice: the signals before
-//! the fit, the confidence intervals after it; each failure names the signal and by how much it
-//! falls short.
+//! Is the log rich enough (persistently exciting) to tell the parameters apart? Checked twice:
+//! the signals before the fit, the confidence intervals after it; each failure names the signal
+//! and by how much it falls short. (The excitation itself is designed by `twip excite`:
+//! `twip_sim::excitation`.)
 
 use crate::error::IdentError;
 use crate::prepared::Prepared;
