@@ -31,6 +31,10 @@ EXAMPLES (from the repository root, where scenarios/ is):
   twip lqr --q 10,10,1,0.1 --r 10
   twip excite scenarios/excite-paper.toml --out out/excite
                                           an identification experiment: scenario, log, excitation table
+  twip identify out/excite/log.csv --wheel-radius 0.03 --out out/identified
+                                          pi, friction, delay and tilt bias from that log
+  twip simulate scenarios/fig4.toml --set-from out/identified/belief.toml
+                                          the paper's task on the identified belief
   printf '0.25,0\\n0.75,0.3\\n' | twip fuzzy eval
   twip fuzzy surface --plot out/surface.png
   twip controllers pid                    a controller kind's keys and their defaults
