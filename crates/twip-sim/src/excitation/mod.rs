@@ -30,8 +30,11 @@ pub const DEFAULT_F_MIN: f64 = 0.2;
 pub const DEFAULT_F_MAX: f64 = 10.0;
 /// `excitation.multisine.count` when not given.
 pub const DEFAULT_COUNT: u32 = 20;
-/// `excitation.moves.period` when not given \[s\].
-pub const DEFAULT_MOVES_PERIOD: f64 = 10.0;
+/// `excitation.moves.period` when not given \[s\]: long, slow moves, so that within a tilt bound
+/// the robot still cruises at several speeds, which is what separates viscous from Coulomb
+/// friction in an identification (docs/IDENTIFY.md: on excite-paper, 10 s gave the viscous terms
+/// +81 % and −32 % off, 30 s +4 % and −1 %).
+pub const DEFAULT_MOVES_PERIOD: f64 = 30.0;
 /// `excitation.moves.transition` when not given, as a share of the period.
 pub const DEFAULT_TRANSITION_SHARE: f64 = 0.25;
 
