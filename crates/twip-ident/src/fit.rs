@@ -6,6 +6,7 @@
 //! the parameters fixed; *one-step-ahead* — one sample ahead from the zero-phase filtered
 //! measured state.
 
+use crate::prepared::rms_about_mean;
 use crate::refine::Problem;
 use crate::unknowns::{Unknowns, plant, step};
 use serde::Serialize;
@@ -33,12 +34,6 @@ pub struct FitQuality {
     pub multi_step_rms: [f64; 2],
 }
 
-fn spread(v: &[f64]) -> f64 {
-    let n = v.len().max(1) as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    (v.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n).sqrt().max(1e-300)
-}
-
 /// The fit quality of `u` with window initial states `z` on `problem`'s log.
 pub(crate) fn fit_quality(problem: &Problem, u: &Unknowns, z: &[State<f64>]) -> FitQuality {
     let log = problem.prep.log;
@@ -63,6 +58,7 @@ pub(crate) fn fit_quality(problem: &Problem, u: &Unknowns, z: &[State<f64>]) -> 
         }
     }
     let o = oc.max(1) as f64;
+    let spread = |v: &[f64]| rms_about_mean(v).max(1e-300);
     let (sx, st) = (spread(&log.x), spread(&log.theta));
     let horizon = problem.windows.first().map_or(0, |w| w.len) as f64 * problem.prep.h;
     FitQuality {

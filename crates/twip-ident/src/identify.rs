@@ -104,6 +104,19 @@ pub struct FrictionEstimate {
     pub smoothing: f64,
 }
 
+impl FrictionEstimate {
+    /// The four coefficients with their `[friction]` key names.
+    #[must_use]
+    pub fn entries(&self) -> [(&'static str, Estimate); 4] {
+        [
+            ("wheel_viscous", self.wheel_viscous),
+            ("wheel_coulomb", self.wheel_coulomb),
+            ("bearing_viscous", self.bearing_viscous),
+            ("bearing_coulomb", self.bearing_coulomb),
+        ]
+    }
+}
+
 /// How the estimate was obtained.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Method {
@@ -222,10 +235,7 @@ pub fn identify(log: &ExperimentLog, options: &Options) -> Result<Identified, Id
     }
     let window_samples = ((options.window / log.period).round() as usize).max(8);
     let scales = scales(&prep, r, &start_u);
-    let mut weights = [1.0 / prep.noise[0].max(1e-9), 1.0 / prep.noise[1].max(1e-9), 0.0];
-    if log.theta_dot.is_some() {
-        weights[2] = 1.0 / prep.noise[2].max(1e-9);
-    }
+    let mut weights = prep.noise_weights();
     // The delay: the scan's best and its neighbours, each refined with the same weights on every
     // eighth window (the windows spread over the whole log).
     let mut iterations = 0;
@@ -322,11 +332,7 @@ impl Identified {
         let prep = Prepared::new(log);
         let o = &self.options;
         let window_samples = self.method.window_samples;
-        let mut weights = [1.0 / prep.noise[0].max(1e-9), 1.0 / prep.noise[1].max(1e-9), 0.0];
-        if log.theta_dot.is_some() {
-            weights[2] = 1.0 / prep.noise[2].max(1e-9);
-        }
-        let problem = problem(&prep, self.delay_samples, o, window_samples, weights);
+        let problem = problem(&prep, self.delay_samples, o, window_samples, prep.noise_weights());
         let z = initial_states(&prep, &problem, self.unknowns.theta_bias());
         let scales = [1.0; N_UNKNOWNS];
         let sol = problem

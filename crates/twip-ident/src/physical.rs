@@ -30,6 +30,24 @@ pub struct Physical {
     pub notes: Vec<String>,
 }
 
+impl Physical {
+    /// Every parameter, when all of them were identified and are positive (`gravity` given: the
+    /// identified `pi4/pi2` reproduces the identified `pi4`).
+    #[must_use]
+    pub fn to_params(&self, gravity: f64) -> Option<twip_core::Params<f64>> {
+        let p = twip_core::Params {
+            wheel_mass: self.wheel_mass?,
+            wheel_inertia: self.wheel_inertia?,
+            body_mass: self.body_mass?,
+            body_inertia: self.body_inertia?,
+            com_distance: self.com_distance?,
+            wheel_radius: self.wheel_radius,
+            gravity,
+        };
+        p.validate().is_ok().then_some(p)
+    }
+}
+
 /// The physical parameters implied by `pi` on wheels of radius `r`, given the weighed total
 /// mass and/or wheel mass.
 ///

@@ -28,6 +28,13 @@ pub(crate) struct Prepared<'a> {
     pub noise: [f64; 3],
 }
 
+/// Root-mean-square deviation of `v` from its mean (0 for an empty slice).
+pub(crate) fn rms_about_mean(v: &[f64]) -> f64 {
+    let n = v.len().max(1) as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    (v.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
 /// The cutoff of the zero-phase filter \[Hz\] for a log sampled at `fs`: 5 Hz (a tenth of the
 /// rate below 50 Hz) — above a balancing robot's motion (its unstable pole and its closed loop lie
 /// near 1 Hz), low enough that the second derivatives of a noisy tilt stay usable (their noise
@@ -76,6 +83,17 @@ impl<'a> Prepared<'a> {
         let noise =
             [rms_removed(&log.x), rms_removed(&log.theta), log.theta_dot.as_deref().map_or(0.0, rms_removed)];
         Self { log, h, filter, pad, cutoff: fc, x, theta, gyro, noise }
+    }
+
+    /// The output-error weights `1 / sigma` of `x`, `theta` and the gyro (0 when not logged),
+    /// from the estimated noise levels.
+    pub fn noise_weights(&self) -> [f64; 3] {
+        let w = |sigma: f64| 1.0 / sigma.max(1e-9);
+        [
+            w(self.noise[0]),
+            w(self.noise[1]),
+            if self.log.theta_dot.is_some() { w(self.noise[2]) } else { 0.0 },
+        ]
     }
 
     /// The torque acting on the plant during sample `k` when the actuation lags the command by

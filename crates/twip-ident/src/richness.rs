@@ -4,7 +4,7 @@
 //! `twip_sim::excitation`.)
 
 use crate::error::IdentError;
-use crate::prepared::Prepared;
+use crate::prepared::{Prepared, rms_about_mean as rms_spread};
 use crate::unknowns::Unknowns;
 
 /// The widest 95 % interval accepted on any lumped parameter, relative to its value.
@@ -17,12 +17,6 @@ const PI_SIGNALS: [&str; 4] = [
     "the tilt's acceleration (theta_ddot: a larger or faster torque excitation)",
     "the tilt itself (theta: let the robot lean more, e.g. position moves or a larger excitation)",
 ];
-
-fn rms_spread(v: &[f64]) -> f64 {
-    let n = v.len().max(1) as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    (v.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n).sqrt()
-}
 
 /// Before the fit: the command and the tilt must move, the tilt clearly above its noise.
 pub(crate) fn check_signals(prep: &Prepared) -> Result<(), IdentError> {

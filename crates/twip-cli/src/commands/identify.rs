@@ -163,12 +163,7 @@ fn print_result(id: &Identified, elapsed: f64) {
     }
     println!("  pi4/pi2 = {:.4} m/s² ({:+.2} % from g)", id.pi4_over_pi2, 100.0 * id.gravity_check);
     let f = &id.friction;
-    for (n, e) in [
-        ("wheel_viscous", f.wheel_viscous),
-        ("wheel_coulomb", f.wheel_coulomb),
-        ("bearing_viscous", f.bearing_viscous),
-        ("bearing_coulomb", f.bearing_coulomb),
-    ] {
+    for (n, e) in f.entries() {
         println!("  {n} = {:.4e} ± {:.1e}", e.value, e.ci95);
     }
     println!(
@@ -202,24 +197,10 @@ struct Blocks {
 /// The blocks to paste into a scenario.
 fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> Blocks {
     let pi = twip_core::Pi(id.pi);
-    let p = &id.params;
-    let physical = [p.wheel_inertia, p.body_mass, p.body_inertia, p.com_distance]
-        .iter()
-        .all(|v| v.is_some_and(|v| v > 0.0))
-        && p.wheel_mass.is_some();
-    let params = if physical {
-        twip_core::Params {
-            wheel_mass: p.wheel_mass.unwrap_or_default(),
-            wheel_inertia: p.wheel_inertia.unwrap_or_default(),
-            body_mass: p.body_mass.unwrap_or_default(),
-            body_inertia: p.body_inertia.unwrap_or_default(),
-            com_distance: p.com_distance.unwrap_or_default(),
-            wheel_radius: a.wheel_radius,
-            gravity: id.pi4_over_pi2,
-        }
-    } else {
-        pi.equivalent_params(a.wheel_radius).unwrap_or_else(twip_core::Params::paper)
-    };
+    let identified = id.params.to_params(id.pi4_over_pi2);
+    let physical = identified.is_some();
+    let params =
+        identified.or_else(|| pi.equivalent_params(a.wheel_radius)).unwrap_or_else(twip_core::Params::paper);
     let mut s = String::new();
     let _ = writeln!(s, "# Identified by `{}` from {}", crate::output::command_line(), a.log.display());
     let _ = writeln!(
@@ -248,12 +229,7 @@ fn toml_blocks(id: &Identified, a: &IdentifyArgs) -> Blocks {
     s.push_str(&section("controller.nominal", false));
     let f = &id.friction;
     let _ = writeln!(s, "\n[friction]");
-    for (n, e) in [
-        ("wheel_viscous", f.wheel_viscous),
-        ("wheel_coulomb", f.wheel_coulomb),
-        ("bearing_viscous", f.bearing_viscous),
-        ("bearing_coulomb", f.bearing_coulomb),
-    ] {
+    for (n, e) in f.entries() {
         let _ = writeln!(s, "{n} = {:?}   # ± {:.1e} (95 %)", e.value.max(0.0), e.ci95);
     }
     let _ = writeln!(s, "smoothing = {:?}", f.smoothing);
